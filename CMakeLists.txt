@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(reefsph VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(REEFSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(REEFSPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(REEFSPH_NATIVE "Optimise for the build machine (-march=native)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Every dependency is a Debian package (scripts/install-deps.sh).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(MPI REQUIRED COMPONENTS C)
+set(HDF5_PREFER_PARALLEL ON)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(reefsph_warnings INTERFACE)
+target_compile_options(reefsph_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                  -Wno-sign-conversion)
+if(REEFSPH_NATIVE)
+  target_compile_options(reefsph_warnings INTERFACE -march=native)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(parallel)
+add_subdirectory(apps)
+
+if(REEFSPH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(REEFSPH_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

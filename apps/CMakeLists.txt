@@ -1,0 +1,19 @@
+# The thin drivers. `reefsph` is the scene runner.
+add_custom_target(reefsph_version_file
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+  COMMENT "Recording the code version")
+
+add_library(reefsph_app STATIC
+  run_driver.cpp
+  scene_report.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+)
+add_dependencies(reefsph_app reefsph_version_file)
+target_include_directories(reefsph_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(reefsph_app PUBLIC reefsph::core reefsph::parallel nlohmann_json::nlohmann_json
+                                  PRIVATE reefsph_warnings)
+
+add_executable(reefsph reefsph.cpp)
+target_link_libraries(reefsph PRIVATE reefsph_app CLI11::CLI11 reefsph_warnings)

@@ -1,0 +1,26 @@
+/// \file run_driver.hpp
+/// Runs a scene and writes its results: run.json, diagnostics.csv,
+/// snapshots.h5 and snapshots.xdmf, all in one output folder.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/scene.hpp"
+
+namespace reefsph {
+
+/// Exit codes of the reefsph program.
+enum ExitCode : int { kSuccess = 0, kOtherError = 1, kBadInput = 2, kUnstable = 3 };
+
+struct RunOptions {
+  std::filesystem::path out;  // output folder
+  int threads = 1;
+  bool quiet = false;
+  std::string command_line;
+};
+
+/// Run to scene.time.end; returns an ExitCode.
+int run_scene(const Scene& scene, const RunOptions& options);
+
+}  // namespace reefsph

@@ -1,0 +1,86 @@
+/// \file scene_report.cpp
+#include "apps/scene_report.hpp"
+
+#include <sstream>
+
+namespace reefsph {
+
+namespace {
+nlohmann::json points(const std::vector<Vec2>& pts) {
+  auto a = nlohmann::json::array();
+  for (const auto& p : pts) a.push_back({p.x(), p.y()});
+  return a;
+}
+}  // namespace
+
+nlohmann::json scene_parameters(const Scene& s) {
+  nlohmann::json j;
+  j["scene"] = {{"name", s.name}, {"description", s.description}, {"source", s.source}};
+  j["time"] = {{"end", s.time.end}, {"dt_factor", s.time.dt_factor}};
+  j["output"] = {{"snapshot_interval", s.output.snapshot_interval},
+                 {"diagnostics_interval", s.output.diagnostics_interval}};
+  j["fluid"] = {{"rho0", s.fluid.rho0}, {"c0", s.fluid.c0}, {"g", s.fluid.g}};
+  j["particles"] = {{"dp", s.particles.dp},
+                    {"h_over_dp", s.particles.h_over_dp},
+                    {"min_wall_distance_over_dp", s.particles.min_wall_distance_over_dp}};
+  j["scheme"] = {{"name", s.scheme.name},
+                 {"shepard_interval", s.scheme.shepard_interval},
+                 {"shepard_correction", s.scheme.shepard_correction},
+                 {"beta_av", s.scheme.beta_av},
+                 {"eta2_over_h2", s.scheme.eta2_over_h2},
+                 {"viscosity", s.scheme.viscosity},
+                 {"xi", s.scheme.xi},
+                 {"density_diffusion", s.scheme.density_diffusion},
+                 {"diffusion_delta", s.scheme.diffusion_delta}};
+  auto lines = nlohmann::json::array();
+  for (const auto& l : s.walls.lines) lines.push_back({{"name", l.name}, {"points", points(l.points)}});
+  j["walls"] = {{"layer_width_over_dp", s.walls.layer_width_over_dp}, {"beta", s.walls.beta}, {"line", lines}};
+  auto water = nlohmann::json::array();
+  for (const auto& w : s.water)
+    water.push_back({{"name", w.name}, {"polygon", points(w.polygon)}, {"surface", w.surface}});
+  j["water"] = water;
+  if (s.domain.explicit_box)
+    j["domain"] = {{"min", {s.domain.min.x(), s.domain.min.y()}}, {"max", {s.domain.max.x(), s.domain.max.y()}}};
+  j["limits"] = {{"max_density_error", s.limits.max_density_error},
+                 {"max_speed_over_c0", s.limits.max_speed_over_c0},
+                 {"check_interval", s.limits.check_interval}};
+  j["run"] = {{"loop", s.run.loop}};
+  return j;
+}
+
+nlohmann::json derived_values(Simulation& sim) {
+  const Scene& s = sim.scene();
+  const WallLayer& wl = sim.walls().layer();
+  nlohmann::json j;
+  j["particles"] = sim.global_particles();
+  j["particle_mass"] = s.fluid.rho0 * s.particles.dp * s.particles.dp;
+  j["h"] = s.h();
+  j["kernel_support"] = 2.0 * s.h();
+  j["c0"] = s.fluid.c0;
+  j["dt"] = sim.dt();
+  j["steps"] = s.steps();
+  j["wall_layer_width"] = wl.d;
+  j["wall_stiffness"] = wl.stiffness();
+  j["domain_min"] = {sim.box_min().x(), sim.box_min().y()};
+  j["domain_max"] = {sim.box_max().x(), sim.box_max().y()};
+  j["memory_bytes"] = sim.memory_bytes();
+  j["kernel"] = s.scheme.name == "improved" ? "wendland-c2" : "cubic-spline";
+  j["integrator"] = s.scheme.name == "improved" ? "symplectic-euler" : "leap-frog";
+  return j;
+}
+
+std::string as_text(const nlohmann::json& j) {
+  std::ostringstream o;
+  for (const auto& [section, body] : j.items()) {
+    if (body.is_object()) {
+      o << "[" << section << "]\n";
+      for (const auto& [k, v] : body.items()) o << k << " = " << v.dump() << "\n";
+      o << "\n";
+    } else {
+      o << section << " = " << body.dump() << "\n";
+    }
+  }
+  return o.str();
+}
+
+}  // namespace reefsph

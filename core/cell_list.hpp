@@ -1,0 +1,203 @@
+/// \file cell_list.hpp
+/// Cell lists with cells of side 2h whose particles are stored in the Morton
+/// order of their cell.
+///
+/// The grid is fixed at set-up (origin, cell size, cell counts) and shared by
+/// every process, so a cell means the same region everywhere. build() sorts
+/// the particle set by (Morton rank of the cell, global id): a deterministic
+/// order that does not depend on how particles arrived, which keeps neighbour
+/// sums in the same order whatever the decomposition or thread count.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+#include "core/particles.hpp"
+#include "core/vec.hpp"
+
+namespace reefsph {
+
+/// Interleave the bits of D cell coordinates (Morton / Z-order key).
+template <int D>
+std::uint64_t morton_key(const std::array<std::uint32_t, D>& c) {
+  std::uint64_t key = 0;
+  constexpr int bits = 64 / D;
+  for (int b = 0; b < bits; ++b)
+    for (int d = 0; d < D; ++d)
+      key |= static_cast<std::uint64_t>((c[d] >> b) & 1u) << (b * D + d);
+  return key;
+}
+
+template <int D>
+struct Grid {
+  Vec<D> origin = Vec<D>::Zero();
+  double cell = 1.0;
+  std::array<int, D> n{};
+
+  std::size_t cells() const {
+    std::size_t c = 1;
+    for (int d = 0; d < D; ++d) c *= static_cast<std::size_t>(n[d]);
+    return c;
+  }
+  /// Cell coordinate along d of coordinate x, clamped into the grid (a
+  /// particle outside the grid is caught by the simulation's loss check).
+  int coord(int d, double x) const {
+    const int c = static_cast<int>(std::floor((x - origin[d]) / cell));
+    return std::clamp(c, 0, n[d] - 1);
+  }
+  std::size_t linear(const std::array<int, D>& c) const {
+    std::size_t l = 0;
+    for (int d = D - 1; d >= 0; --d) l = l * static_cast<std::size_t>(n[d]) + c[d];
+    return l;
+  }
+  std::array<int, D> coords(std::size_t l) const {
+    std::array<int, D> c{};
+    for (int d = 0; d < D; ++d) {
+      c[d] = static_cast<int>(l % static_cast<std::size_t>(n[d]));
+      l /= static_cast<std::size_t>(n[d]);
+    }
+    return c;
+  }
+  /// A grid of cells of side `cell` covering [lo, hi].
+  static Grid cover(const Vec<D>& lo, const Vec<D>& hi, double cell) {
+    Grid g;
+    g.origin = lo;
+    g.cell = cell;
+    for (int d = 0; d < D; ++d)
+      g.n[d] = std::max(1, static_cast<int>(std::ceil((hi[d] - lo[d]) / cell)));
+    return g;
+  }
+};
+
+template <int D>
+class CellList {
+ public:
+  static constexpr int kStencil = D == 2 ? 9 : 27;
+
+  /// Allocate for the grid and up to `capacity` particles.
+  void setup(const Grid<D>& grid, std::size_t capacity) {
+    grid_ = grid;
+    const std::size_t nc = grid.cells();
+    if (nc > (std::size_t{1} << 31)) throw std::runtime_error("cell grid too large");
+    // Rank the cells by Morton key.
+    std::vector<std::uint64_t> key(nc);
+    for (std::size_t l = 0; l < nc; ++l) {
+      const auto c = grid.coords(l);
+      std::array<std::uint32_t, D> u{};
+      for (int d = 0; d < D; ++d) u[d] = static_cast<std::uint32_t>(c[d]);
+      key[l] = morton_key<D>(u);
+    }
+    linear_of_rank_.resize(nc);
+    std::iota(linear_of_rank_.begin(), linear_of_rank_.end(), 0u);
+    std::sort(linear_of_rank_.begin(), linear_of_rank_.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    rank_of_linear_.resize(nc);
+    for (std::size_t r = 0; r < nc; ++r) rank_of_linear_[linear_of_rank_[r]] = static_cast<std::uint32_t>(r);
+    // Neighbour stencil of every cell, as cell ranks, -1 outside the grid.
+    stencil_.assign(nc * kStencil, -1);
+    for (std::size_t r = 0; r < nc; ++r) {
+      const auto c = grid.coords(linear_of_rank_[r]);
+      int k = 0;
+      std::array<int, D> off{};
+      off.fill(-1);
+      for (int s = 0; s < kStencil; ++s) {
+        std::array<int, D> nb{};
+        bool inside = true;
+        for (int d = 0; d < D; ++d) {
+          nb[d] = c[d] + off[d];
+          inside = inside && nb[d] >= 0 && nb[d] < grid.n[d];
+        }
+        stencil_[r * kStencil + k++] = inside ? static_cast<std::int32_t>(rank_of_linear_[grid.linear(nb)]) : -1;
+        for (int d = 0; d < D; ++d) {  // next offset in {-1,0,1}^D, x fastest
+          if (++off[d] <= 1) break;
+          off[d] = -1;
+        }
+      }
+    }
+    owned_start_.assign(nc + 1, 0);
+    halo_start_.assign(nc + 1, 0);
+    reserve(capacity);
+  }
+
+  void reserve(std::size_t capacity) {
+    cell_of_.reserve(capacity);
+    perm_.reserve(capacity);
+  }
+
+  /// Sort `ps` into cell order and rebuild the cell ranges. Owned particles
+  /// [0, owned) and halo particles [owned, size) are sorted separately, so
+  /// each keeps its own contiguous block; a cell's particles are its owned
+  /// range followed by its halo range.
+  void build(ParticleSet<D>& ps) {
+    const std::size_t n = ps.size();
+    cell_of_.resize(n);
+    perm_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::array<int, D> c{};
+      for (int d = 0; d < D; ++d) c[d] = grid_.coord(d, ps.x(d)[i]);
+      cell_of_[i] = rank_of_linear_[grid_.linear(c)];
+    }
+    sort_block(ps, 0, ps.owned(), owned_start_);
+    sort_block(ps, ps.owned(), n, halo_start_);
+    ps.permute(perm_);
+  }
+
+  const Grid<D>& grid() const { return grid_; }
+  /// Morton rank of the cell with coordinates c.
+  std::size_t rank_of(const std::array<int, D>& c) const { return rank_of_linear_[grid_.linear(c)]; }
+  /// Morton rank of the cell holding x (clamped into the grid).
+  std::size_t rank_of_point(const Vec<D>& x) const {
+    std::array<int, D> c{};
+    for (int d = 0; d < D; ++d) c[d] = grid_.coord(d, x[d]);
+    return rank_of(c);
+  }
+  std::size_t cells() const { return grid_.cells(); }
+  /// Owned particles of the cell with Morton rank r: [begin(r), end(r)).
+  std::uint32_t begin(std::size_t r) const { return owned_start_[r]; }
+  std::uint32_t end(std::size_t r) const { return owned_start_[r + 1]; }
+  /// Halo particles of the cell with Morton rank r.
+  std::uint32_t halo_begin(std::size_t r) const { return halo_start_[r]; }
+  std::uint32_t halo_end(std::size_t r) const { return halo_start_[r + 1]; }
+  /// Morton ranks of the 3^D cells around cell rank r (-1 outside the grid).
+  std::span<const std::int32_t> stencil(std::size_t r) const {
+    return {stencil_.data() + r * kStencil, static_cast<std::size_t>(kStencil)};
+  }
+  /// The permutation applied by the last build(): new[i] = old[perm[i]].
+  std::span<const std::uint32_t> last_permutation() const { return perm_; }
+
+ private:
+  /// Stable counting sort of [lo, hi) by cell rank into perm_[lo, hi), then
+  /// each cell ordered by global id; start[r] are absolute indices.
+  void sort_block(const ParticleSet<D>& ps, std::size_t lo, std::size_t hi, std::vector<std::uint32_t>& start) {
+    const std::size_t nc = grid_.cells();
+    std::fill(start.begin(), start.end(), 0u);
+    for (std::size_t i = lo; i < hi; ++i) ++start[cell_of_[i] + 1];
+    start[0] = static_cast<std::uint32_t>(lo);
+    for (std::size_t r = 0; r < nc; ++r) start[r + 1] += start[r];
+    for (std::size_t i = lo; i < hi; ++i) perm_[start[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t r = nc; r > 0; --r) start[r] = start[r - 1];
+    start[0] = static_cast<std::uint32_t>(lo);
+    const auto id = ps.id();
+    for (std::size_t r = 0; r < nc; ++r) {
+      auto* b = perm_.data() + start[r];
+      auto* e = perm_.data() + start[r + 1];
+      for (auto* i = b + 1; i < e; ++i)  // insertion sort: cells hold a handful of particles
+        for (auto* j = i; j > b && id[*(j - 1)] > id[*j]; --j) std::swap(*(j - 1), *j);
+    }
+  }
+
+  Grid<D> grid_;
+  std::vector<std::uint32_t> linear_of_rank_, rank_of_linear_;
+  std::vector<std::int32_t> stencil_;
+  std::vector<std::uint32_t> owned_start_, halo_start_;
+  std::vector<std::uint32_t> cell_of_;
+  std::vector<std::uint32_t> perm_;
+};
+
+}  // namespace reefsph

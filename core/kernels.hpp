@@ -1,0 +1,97 @@
+/// \file kernels.hpp
+/// Smoothing kernels as small value types (no storage, no loops).
+///
+/// - WendlandC2: the paper's eq. (3), W = alpha (1 - q/2)^4 (2q + 1), 0 <= q <= 2
+///   (the paper calls it "quintic"); the "improved" scheme.
+/// - CubicSpline: eq. (4), the "conventional" scheme.
+///
+/// q = r/h, support radius 2h. alpha normalises the kernel to unit integral:
+/// Wendland C2 7/(4 pi h^2) in 2D, 21/(16 pi h^3) in 3D; cubic spline
+/// 10/(7 pi h^2) in 2D, 1/(pi h^3) in 3D.
+#pragma once
+
+#include <numbers>
+
+namespace reefsph {
+
+namespace detail {
+constexpr double ipow(double x, int n) {
+  double r = 1.0;
+  for (int i = 0; i < n; ++i) r *= x;
+  return r;
+}
+}  // namespace detail
+
+/// Wendland C2 kernel, eq. (3), in D dimensions (D = 2 or 3).
+template <int D>
+struct WendlandC2 {
+  static_assert(D == 2 || D == 3, "WendlandC2 is defined for 2D and 3D");
+  double h;
+
+  constexpr double alpha() const {
+    constexpr double pi = std::numbers::pi;
+    return D == 2 ? 7.0 / (4.0 * pi * h * h) : 21.0 / (16.0 * pi * h * h * h);
+  }
+  constexpr double support() const { return 2.0 * h; }
+
+  /// W(r); zero outside the support.
+  constexpr double W(double r) const {
+    const double q = r / h;
+    if (q >= 2.0) return 0.0;
+    const double t = 1.0 - 0.5 * q;
+    return alpha() * detail::ipow(t, 4) * (2.0 * q + 1.0);
+  }
+  /// dW/dr = alpha/h * (-5 q (1 - q/2)^3).
+  constexpr double dWdr(double r) const {
+    const double q = r / h;
+    if (q >= 2.0) return 0.0;
+    const double t = 1.0 - 0.5 * q;
+    return alpha() / h * (-5.0 * q * t * t * t);
+  }
+  /// (dW/dr)/r, finite at r = 0: grad_a W_ab = F(r) * (r_a - r_b).
+  constexpr double F(double r) const {
+    const double q = r / h;
+    if (q >= 2.0) return 0.0;
+    const double t = 1.0 - 0.5 * q;
+    return alpha() / (h * h) * (-5.0 * t * t * t);
+  }
+};
+
+/// Cubic B-spline kernel, eq. (4), in D dimensions (D = 2 or 3).
+template <int D>
+struct CubicSpline {
+  static_assert(D == 2 || D == 3, "CubicSpline is defined for 2D and 3D");
+  double h;
+
+  constexpr double alpha() const {
+    constexpr double pi = std::numbers::pi;
+    return D == 2 ? 10.0 / (7.0 * pi * h * h) : 1.0 / (pi * h * h * h);
+  }
+  constexpr double support() const { return 2.0 * h; }
+
+  constexpr double W(double r) const {
+    const double q = r / h;
+    if (q >= 2.0) return 0.0;
+    if (q <= 1.0) return alpha() * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    const double t = 2.0 - q;
+    return alpha() * 0.25 * t * t * t;
+  }
+  constexpr double dWdr(double r) const {
+    const double q = r / h;
+    if (q >= 2.0) return 0.0;
+    if (q <= 1.0) return alpha() / h * (-3.0 * q + 2.25 * q * q);
+    const double t = 2.0 - q;
+    return alpha() / h * (-0.75 * t * t);
+  }
+  /// (dW/dr)/r. The cubic spline's gradient at r -> 0 is -3 alpha/h^2 * r/r:
+  /// finite, so F is finite too.
+  constexpr double F(double r) const {
+    const double q = r / h;
+    if (q >= 2.0) return 0.0;
+    if (q <= 1.0) return alpha() / (h * h) * (-3.0 + 2.25 * q);
+    const double t = 2.0 - q;
+    return alpha() / (h * h) * (-0.75 * t * t / q);
+  }
+};
+
+}  // namespace reefsph

@@ -1,0 +1,20 @@
+/// \file lattice.hpp
+/// Initial state (DESIGN.md section 1): particles on a square lattice of
+/// spacing dp filling each water polygon, none closer than
+/// min_wall_distance_over_dp * dp to a wall; mass rho0 dp^2 (per unit depth),
+/// hydrostatic pressure p = rho0 g (surface - y) and rho = rho0 + p / c0^2,
+/// the equation of state (10) inverted.
+#pragma once
+
+#include "core/particles.hpp"
+#include "core/scene.hpp"
+#include "core/walls.hpp"
+
+namespace reefsph {
+
+/// Particles of every [[water]] region, ids 0..N-1 in generation order.
+/// Lattice nodes sit at (i + 1/2) dp from the lower-left corner of each
+/// region's bounding box.
+ParticleSet<2> fill_water(const Scene& scene, const Walls& walls);
+
+}  // namespace reefsph

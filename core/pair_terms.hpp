@@ -1,0 +1,190 @@
+/// \file pair_terms.hpp
+/// Per-pair physical terms of the two schemes (Suwa, Nakagawa & Murakami):
+///
+/// | term                      | equation | scheme                         |
+/// |---------------------------|----------|--------------------------------|
+/// | PressureEnergyConsistent  | (5)      | improved                       |
+/// | PressureSymmetric         | (7)      | conventional                   |
+/// | ArtificialViscosity       | (5)-(7)  | both, Pi = beta phi^2/rho_ab   |
+/// | LaminarViscosity          | (8)      | conventional (Cleary 1998)     |
+/// | Continuity                | (9)      | both                           |
+/// | DensityDiffusion          | -        | option (Fourtakas et al. 2019) |
+/// | ShepardSums               | (12)     | both, every N steps            |
+/// | HydrostaticShepardSums    | (12)     | option: hydrostatic part kept  |
+///
+/// Conventions: a is the particle being updated, b its neighbour,
+/// dx = r_a - r_b, grad_a W_ab = F dx with F = (dW/dr)/r (negative), and
+/// v_ab = v_a - v_b. Each term adds its share to an Accumulator; the loop over
+/// neighbours is written once (pair_loop.hpp) and takes the terms as a
+/// parameter. Every gradient term gives zero for b = a (dx = 0), so the loops
+/// need not exclude the particle itself; ShepardSums must include it.
+///
+/// Artificial viscosity sign (DESIGN.md 1): implemented as
+/// -sum m_b Pi_ab grad_a W_ab with Pi_ab = beta phi^2 / rho_ab for
+/// approaching pairs (r_ab . v_ab < 0), which is dissipative.
+#pragma once
+
+#include <tuple>
+
+#include "core/vec.hpp"
+
+namespace reefsph {
+
+/// Raw column pointers a pass reads (owned and halo particles alike).
+template <int D>
+struct FieldView {
+  const double* x[D];
+  const double* v[D];
+  const double* rho;
+  const double* p;
+  const double* m;
+};
+
+/// Geometry of one pair, computed once by the loop and shared by all terms.
+template <int D>
+struct PairGeom {
+  double dx[D];  // r_a - r_b
+  double r2;     // |dx|^2
+  double F;      // (dW/dr)/r
+  double W;      // W(r) (only filled when a term needs it)
+};
+
+/// What a pass accumulates for particle a.
+template <int D>
+struct Accumulator {
+  double a[D] = {};    // acceleration
+  double drho = 0.0;   // density rate
+  double num = 0.0;    // Shepard numerator  sum m_b W_ab
+  double den = 0.0;    // Shepard denominator sum m_b/rho_b W_ab
+};
+
+/// Eq. (5), first term: -sum m_b (p_a + p_b)/(rho_a rho_b) grad_a W_ab.
+template <int D>
+struct PressureEnergyConsistent {
+  static constexpr bool needs_W = false;
+  void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
+    const double s = -f.m[b] * (f.p[a] + f.p[b]) / (f.rho[a] * f.rho[b]) * g.F;
+    for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
+  }
+};
+
+/// Eq. (7), pressure part: -sum m_b (p_a/rho_a^2 + p_b/rho_b^2) grad_a W_ab.
+template <int D>
+struct PressureSymmetric {
+  static constexpr bool needs_W = false;
+  void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
+    const double s = -f.m[b] * (f.p[a] / (f.rho[a] * f.rho[a]) + f.p[b] / (f.rho[b] * f.rho[b])) * g.F;
+    for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
+  }
+};
+
+/// Artificial viscosity of eqs. (5)-(7): Pi = beta phi^2 / rho_ab with
+/// phi = h (r_ab . v_ab)/(r^2 + eta^2) for approaching pairs, eq. (6).
+template <int D>
+struct ArtificialViscosity {
+  static constexpr bool needs_W = false;
+  double beta;  // beta_av, 0.1 in the paper
+  double h;     // smoothing length, m
+  double eta2;  // softening eta^2 = 0.01 h^2, m^2
+  void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
+    double rv = 0.0;
+    for (int d = 0; d < D; ++d) rv += g.dx[d] * (f.v[d][a] - f.v[d][b]);
+    const double phi = rv < 0.0 ? h * rv / (g.r2 + eta2) : 0.0;
+    const double pi_ab = beta * phi * phi / (0.5 * (f.rho[a] + f.rho[b]));
+    const double s = -f.m[b] * pi_ab * g.F;
+    for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
+  }
+};
+
+/// Cleary's laminar viscosity, eq. (8), for one fluid of viscosity mu:
+/// Pi_ab = -xi/(rho_a rho_b) (4 mu mu/(mu + mu)) (v_ab . r_ab)/(r^2 + eta^2),
+/// acting on approaching and separating pairs.
+template <int D>
+struct LaminarViscosity {
+  static constexpr bool needs_W = false;
+  double xi;    // 4.96333 (Cleary 1998)
+  double mu;    // dynamic viscosity, Pa s
+  double eta2;  // m^2
+  void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
+    double rv = 0.0;
+    for (int d = 0; d < D; ++d) rv += g.dx[d] * (f.v[d][a] - f.v[d][b]);
+    const double pi_ab = -xi / (f.rho[a] * f.rho[b]) * (2.0 * mu) * rv / (g.r2 + eta2);
+    const double s = -f.m[b] * pi_ab * g.F;
+    for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
+  }
+};
+
+/// Eq. (9): d rho_a/dt = sum m_b (v_a - v_b) . grad_a W_ab.
+template <int D>
+struct Continuity {
+  static constexpr bool needs_W = false;
+  void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
+    double rv = 0.0;
+    for (int d = 0; d < D; ++d) rv += g.dx[d] * (f.v[d][a] - f.v[d][b]);
+    acc.drho += f.m[b] * rv * g.F;
+  }
+};
+
+/// Density diffusion with the hydrostatic part removed (Fourtakas et al.
+/// 2019, DualSPHysics "DDT 2"), for the linear equation of state (10):
+/// d rho_a/dt += delta h c0 sum_b 2 V_b F [(rho_a - rho_b) - (rho^H_a - rho^H_b)],
+/// rho^H_a - rho^H_b = rho0 (g . r_ab)/c0^2. Zero on a hydrostatic field.
+template <int D>
+struct DensityDiffusion {
+  static constexpr bool needs_W = false;
+  double delta;  // 0.1
+  double h;
+  double c0;
+  double rho0;
+  Vec<D> g;      // gravity vector, m/s^2
+  void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& geo, Accumulator<D>& acc) const {
+    double gr = 0.0;
+    for (int d = 0; d < D; ++d) gr += g[d] * geo.dx[d];
+    const double drho_h = rho0 * gr / (c0 * c0);
+    const double vb = f.m[b] / f.rho[b];
+    acc.drho += delta * h * c0 * 2.0 * vb * geo.F * ((f.rho[a] - f.rho[b]) - drho_h);
+  }
+};
+
+/// Eq. (12) sums: sum m_b W_ab and sum (m_b/rho_b) W_ab, self included.
+template <int D>
+struct ShepardSums {
+  static constexpr bool needs_W = true;
+  void operator()(const FieldView<D>& f, int, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
+    acc.num += f.m[b] * g.W;
+    acc.den += f.m[b] / f.rho[b] * g.W;
+  }
+};
+
+/// Eq. (12) with the hydrostatic part removed (an option, not the paper's):
+/// rho_a = sum V_b W_ab (rho_b + rho0 (g . r_ab)/c0^2) / sum V_b W_ab, i.e. the
+/// neighbours' densities are first carried to a's depth along the hydrostatic
+/// profile of eq. (10). On a hydrostatic field it returns rho_a exactly, also
+/// where the kernel is cut by the free surface or a wall, which the plain
+/// filter biases (one-sided averages).
+template <int D>
+struct HydrostaticShepardSums {
+  static constexpr bool needs_W = true;
+  double rho0;
+  double c0;
+  Vec<D> g;
+  void operator()(const FieldView<D>& f, int, int b, const PairGeom<D>& geo, Accumulator<D>& acc) const {
+    double gr = 0.0;
+    for (int d = 0; d < D; ++d) gr += g[d] * geo.dx[d];
+    const double vw = f.m[b] / f.rho[b] * geo.W;
+    acc.num += f.m[b] * geo.W + vw * rho0 * gr / (c0 * c0);
+    acc.den += vw;
+  }
+};
+
+/// A fixed composition of terms applied to every pair, in order.
+template <int D, class... Terms>
+struct TermList {
+  static constexpr bool needs_W = (Terms::needs_W || ...);
+  std::tuple<Terms...> terms;
+  void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
+    std::apply([&](const auto&... t) { (t(f, a, b, g, acc), ...); }, terms);
+  }
+};
+
+}  // namespace reefsph

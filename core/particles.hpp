@@ -1,0 +1,109 @@
+/// \file particles.hpp
+/// Structure-of-arrays particle storage.
+///
+/// Hot fields, read and written inside the neighbour loops (positions,
+/// velocities, density, pressure, mass, rates), are separate columns of
+/// doubles; the cold field (global id) is kept apart. Every column is permuted
+/// through one permutation (permute()), so nothing else keeps its own copy of
+/// the particle order.
+///
+/// Owned and halo particles: indices [0, owned()) are the particles this
+/// process integrates; [owned(), size()) are read-only copies of neighbours'
+/// particles (empty in a single-process run).
+#pragma once
+
+#include <array>
+#include <cassert>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace reefsph {
+
+template <int D>
+class ParticleSet {
+ public:
+  /// Named columns. Vector fields occupy D consecutive columns.
+  enum Column : int {
+    kX = 0,                  // position, m
+    kV = kX + D,             // velocity, m/s
+    kAcc = kV + D,           // acceleration, m/s^2 (derived each step)
+    kVHalf = kAcc + D,       // leap-frog half-step velocity, m/s
+    kRho = kVHalf + D,       // density, kg/m^3
+    kP,                      // pressure, Pa
+    kM,                      // mass, kg (per unit depth in 2D)
+    kDrho,                   // density rate, kg/m^3/s (derived each step)
+    kRhoHalf,                // leap-frog half-step density, kg/m^3
+    kWork,                   // scratch for passes that must not overwrite inputs
+    kNumColumns
+  };
+
+  /// Reserve room for n particles (owned + halo); no allocation happens
+  /// afterwards unless size() exceeds it.
+  void reserve(std::size_t n) {
+    for (auto& c : cols_) c.reserve(n);
+    id_.reserve(n);
+    scratch_.reserve(n);
+    scratch_id_.reserve(n);
+  }
+  void resize(std::size_t n) {
+    for (auto& c : cols_) c.resize(n, 0.0);
+    id_.resize(n, 0);
+    scratch_.resize(n);
+    scratch_id_.resize(n);
+    if (owned_ > n) owned_ = n;
+  }
+  std::size_t size() const { return id_.size(); }
+  std::size_t capacity() const { return id_.capacity(); }
+  std::size_t owned() const { return owned_; }
+  void set_owned(std::size_t n) {
+    assert(n <= size());
+    owned_ = n;
+  }
+
+  std::span<double> col(int c) { return cols_[c]; }
+  std::span<const double> col(int c) const { return cols_[c]; }
+  double* data(int c) { return cols_[c].data(); }
+  const double* data(int c) const { return cols_[c].data(); }
+
+  std::span<double> x(int d) { return col(kX + d); }
+  std::span<const double> x(int d) const { return col(kX + d); }
+  std::span<double> v(int d) { return col(kV + d); }
+  std::span<const double> v(int d) const { return col(kV + d); }
+  std::span<double> acc(int d) { return col(kAcc + d); }
+  std::span<const double> acc(int d) const { return col(kAcc + d); }
+  std::span<double> v_half(int d) { return col(kVHalf + d); }
+  std::span<double> rho() { return col(kRho); }
+  std::span<const double> rho() const { return col(kRho); }
+  std::span<double> p() { return col(kP); }
+  std::span<const double> p() const { return col(kP); }
+  std::span<double> m() { return col(kM); }
+  std::span<const double> m() const { return col(kM); }
+  std::span<double> drho() { return col(kDrho); }
+  std::span<double> rho_half() { return col(kRhoHalf); }
+  std::span<double> work() { return col(kWork); }
+  std::span<std::uint64_t> id() { return id_; }
+  std::span<const std::uint64_t> id() const { return id_; }
+
+  /// Reorder every column: new[i] = old[perm[i]]. perm must be a permutation
+  /// of [0, size()). Uses preallocated scratch; allocates nothing.
+  void permute(std::span<const std::uint32_t> perm) {
+    assert(perm.size() == size());
+    const std::size_t n = size();
+    for (auto& c : cols_) {
+      for (std::size_t i = 0; i < n; ++i) scratch_[i] = c[perm[i]];
+      c.swap(scratch_);
+    }
+    for (std::size_t i = 0; i < n; ++i) scratch_id_[i] = id_[perm[i]];
+    id_.swap(scratch_id_);
+  }
+
+ private:
+  std::array<std::vector<double>, kNumColumns> cols_;
+  std::vector<std::uint64_t> id_;
+  std::vector<double> scratch_;
+  std::vector<std::uint64_t> scratch_id_;
+  std::size_t owned_ = 0;
+};
+
+}  // namespace reefsph

@@ -1,0 +1,156 @@
+/// \file scene.cpp
+#include "core/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace reefsph {
+
+TimeParams TimeParams::read(Section s) {
+  TimeParams p;
+  p.end = s.real("end", std::nullopt, Range::positive());
+  p.dt_factor = s.real("dt_factor", 0.1, {0.0, 1.0, true, false});
+  return p;
+}
+
+OutputParams OutputParams::read(Section s, double end_time) {
+  OutputParams p;
+  p.snapshot_interval = s.real("snapshot_interval", end_time / 50.0, Range::non_negative());
+  p.diagnostics_interval = s.real("diagnostics_interval", end_time / 500.0, Range::non_negative());
+  return p;
+}
+
+FluidParams FluidParams::read(Section s) {
+  FluidParams p;
+  p.rho0 = s.real("rho0", 1000.0, Range::positive());
+  p.c0 = s.real("c0", 50.0, Range::positive());
+  p.g = s.real("g", 9.81, Range::non_negative());
+  return p;
+}
+
+ParticleParams ParticleParams::read(Section s) {
+  ParticleParams p;
+  p.dp = s.real("dp", std::nullopt, Range::positive());
+  p.h_over_dp = s.real("h_over_dp", 1.25, Range::between(0.5, 3.0));
+  p.min_wall_distance_over_dp = s.real("min_wall_distance_over_dp", 0.5, Range::between(0.0, 5.0));
+  return p;
+}
+
+SchemeParams SchemeParams::read(Section s) {
+  SchemeParams p;
+  p.name = s.text("name", "improved", {"improved", "conventional"});
+  // Shepard smoothing: every 20 steps in the improved scheme, off by default
+  // in the conventional one (DESIGN.md section 1).
+  p.shepard_interval = s.integer("shepard_interval", p.name == "improved" ? 20 : 0, Range::non_negative());
+  p.shepard_correction = s.text("shepard_correction", "none", {"none", "hydrostatic"});
+  p.beta_av = s.real("beta_av", 0.1, Range::non_negative());
+  p.eta2_over_h2 = s.real("eta2_over_h2", 0.01, Range::positive());
+  p.viscosity = s.real("viscosity", 1.0e-3, Range::non_negative());
+  p.xi = s.real("xi", 4.96333, Range::non_negative());
+  p.density_diffusion = s.text("density_diffusion", "none", {"none", "fourtakas"});
+  p.diffusion_delta = s.real("diffusion_delta", 0.1, Range::between(0.0, 1.0));
+  return p;
+}
+
+WallParams WallParams::read(Section s) {
+  WallParams p;
+  p.layer_width_over_dp = s.real("layer_width_over_dp", 0.5, Range{0.0, 5.0, true, false});
+  p.beta = s.real("beta", 1.0, Range::positive());
+  for (auto& t : s.tables("line")) {
+    Polyline pl;
+    pl.name = t.text("name", t.path(), {});
+    pl.points = t.points("points", 2);
+    for (std::size_t i = 0; i + 1 < pl.points.size(); ++i)
+      if ((pl.points[i + 1] - pl.points[i]).norm() == 0.0) t.fail("points", "two consecutive points are equal");
+    p.lines.push_back(std::move(pl));
+  }
+  return p;
+}
+
+WaterRegion WaterRegion::read(Section s) {
+  WaterRegion w;
+  w.name = s.text("name", s.path(), {});
+  w.polygon = s.points("polygon", 3);
+  double top = -INFINITY;
+  for (const auto& q : w.polygon) top = std::max(top, q.y());
+  w.surface = s.real("surface", top);
+  return w;
+}
+
+DomainParams DomainParams::read(Section s) {
+  DomainParams p;
+  const auto lo = s.point("min");
+  const auto hi = s.point("max");
+  if (lo.has_value() != hi.has_value()) s.fail(lo ? "max" : "min", "give both domain.min and domain.max, or neither");
+  if (lo) {
+    if (!((*hi).array() > (*lo).array()).all()) s.fail("max", "must exceed domain.min in x and y");
+    p.explicit_box = true;
+    p.min = *lo;
+    p.max = *hi;
+  }
+  return p;
+}
+
+LimitParams LimitParams::read(Section s) {
+  LimitParams p;
+  p.max_density_error = s.real("max_density_error", 0.2, Range::positive());
+  p.max_speed_over_c0 = s.real("max_speed_over_c0", 1.0, Range::positive());
+  p.check_interval = s.integer("check_interval", 10, {1.0, 1e9, false, false});
+  return p;
+}
+
+RunParams RunParams::read(Section s) {
+  RunParams p;
+  p.loop = s.text("loop", "cells", {"cells", "reference"});
+  return p;
+}
+
+double Scene::dt() const {
+  const double h_ = h();
+  const double sound = h_ / fluid.c0;
+  const double grav = fluid.g > 0.0 ? std::sqrt(h_ / fluid.g) : sound;
+  return time.dt_factor * std::min(sound, grav);
+}
+
+long Scene::steps() const { return static_cast<long>(std::ceil(time.end / dt() - 1e-9)); }
+
+Scene read_scene(Config& cfg) {
+  Section root = cfg.root();
+  Scene sc;
+  sc.source = cfg.source();
+  Section meta = root.table("scene");
+  sc.name = meta.text("name", "scene", {});
+  sc.description = meta.text("description", "", {});
+  if (!root.has("time")) root.fail("time", "section [time] with key 'end' is required");
+  sc.time = TimeParams::read(root.table("time"));
+  sc.output = OutputParams::read(root.table("output"), sc.time.end);
+  sc.fluid = FluidParams::read(root.table("fluid"));
+  if (!root.has("particles")) root.fail("particles", "section [particles] with key 'dp' is required");
+  sc.particles = ParticleParams::read(root.table("particles"));
+  sc.scheme = SchemeParams::read(root.table("scheme"));
+  sc.walls = WallParams::read(root.table("walls"));
+  for (auto& w : root.tables("water")) sc.water.push_back(WaterRegion::read(w));
+  if (sc.water.empty()) root.fail("water", "at least one [[water]] region is required");
+  sc.domain = DomainParams::read(root.table("domain"));
+  sc.limits = LimitParams::read(root.table("limits"));
+  sc.run = RunParams::read(root.table("run"));
+  cfg.check_all_used();
+  return sc;
+}
+
+Config open_scene(const std::string& scene, const std::vector<std::string>& overrides) {
+  Config cfg = [&] {
+    if (const auto* b = find_builtin(scene)) return Config::from_string(b->toml, "builtin:" + scene);
+    if (!std::filesystem::exists(scene)) {
+      std::string names;
+      for (const auto& s : builtin_scenes()) names += std::string(names.empty() ? "" : ", ") + s.name;
+      throw InputError(scene + ": no such scene file, and not a built-in scene (built-ins: " + names + ")");
+    }
+    return Config::from_file(scene);
+  }();
+  for (const auto& o : overrides) cfg.set(o);
+  return cfg;
+}
+
+}  // namespace reefsph

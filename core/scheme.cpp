@@ -1,0 +1,242 @@
+/// \file scheme.cpp
+/// The "improved" scheme (Wendland C2, eq. (5), symplectic Euler, sec. 2.2)
+/// and the "conventional" one (cubic spline, eq. (7)+(8), leap-frog), built
+/// from the pair terms of pair_terms.hpp and the shared passes below.
+#include "core/scheme.hpp"
+
+#include <array>
+#include <cmath>
+
+#include "core/kernels.hpp"
+#include "core/pair_terms.hpp"
+
+namespace reefsph {
+
+namespace {
+
+using PS = ParticleSet<2>;
+constexpr int D = 2;
+
+/// Run one neighbour pass with the production or the reference loop.
+template <class Kernel, class Terms, class Store>
+void run_pass(StepContext& ctx, const Kernel& k, const Terms& terms, Store&& store) {
+  const PS& ps = ctx.state.particles;
+  const FieldView<D> f = field_view(ps);
+  if (ctx.reference_loop)
+    reference_pair_loop<D>(ps.owned(), ps.size(), f, k, terms, store);
+  else
+    pair_loop<D>(ctx.cells, f, k, terms, store, ctx.threading);
+}
+
+/// Apply fn(i) to every owned particle, threaded as the context asks.
+template <class Fn>
+void for_owned(StepContext& ctx, Fn&& fn) {
+  const long n = static_cast<long>(ctx.state.particles.owned());
+#pragma omp parallel for schedule(static) if (ctx.threading == Threading::openmp)
+  for (long i = 0; i < n; ++i) fn(static_cast<std::size_t>(i));
+}
+
+/// Migrate, rebuild the halo and sort into cell order at the current positions.
+void prepare_neighbours(StepContext& ctx) {
+  ctx.domain.exchange(ctx.state.particles);
+  ctx.cells.build(ctx.state.particles);
+}
+
+/// Eq. (10): p = c0^2 (rho - rho0), for owned particles.
+void equation_of_state(StepContext& ctx) {
+  PS& ps = ctx.state.particles;
+  const double c2 = ctx.scene.fluid.c0 * ctx.scene.fluid.c0, rho0 = ctx.scene.fluid.rho0;
+  auto rho = ps.rho();
+  auto p = ps.p();
+  for_owned(ctx, [&](std::size_t i) { p[i] = c2 * (rho[i] - rho0); });
+}
+
+/// Eq. (12), then eq. (10): rho_a = sum m_b W_ab / sum (m_b/rho_b) W_ab.
+template <class Kernel>
+void shepard(StepContext& ctx, const Kernel& k) {
+  PS& ps = ctx.state.particles;
+  auto work = ps.work();
+  auto store = [&](std::size_t a, const Accumulator<D>& acc) { work[a] = acc.num / acc.den; };
+  if (ctx.scene.scheme.shepard_correction == "hydrostatic") {
+    const HydrostaticShepardSums<D> t{ctx.scene.fluid.rho0, ctx.scene.fluid.c0, ctx.gravity};
+    run_pass(ctx, k, TermList<D, HydrostaticShepardSums<D>>{{t}}, store);
+  } else {
+    run_pass(ctx, k, TermList<D, ShepardSums<D>>{}, store);
+  }
+  auto rho = ps.rho();
+  for_owned(ctx, [&](std::size_t i) { rho[i] = work[i]; });
+  equation_of_state(ctx);
+  static constexpr std::array<int, 2> cols{PS::kRho, PS::kP};
+  ctx.domain.refresh_halo(ps, cols);
+}
+
+bool shepard_due(const StepContext& ctx) {
+  const long n = ctx.scene.scheme.shepard_interval;
+  return n > 0 && ctx.state.step > 0 && ctx.state.step % n == 0;
+}
+
+/// Store for force passes: acc = pair sum + gravity + wall layer (13).
+struct ForceStore {
+  StepContext& ctx;
+  std::span<double> ax, ay;
+  std::span<const double> x, y;
+  explicit ForceStore(StepContext& c)
+      : ctx(c), ax(c.state.particles.acc(0)), ay(c.state.particles.acc(1)),
+        x(c.state.particles.x(0)), y(c.state.particles.x(1)) {}
+  Vec2 total(std::size_t a, const Accumulator<D>& acc) const {
+    Vec2 f(acc.a[0] + ctx.gravity.x(), acc.a[1] + ctx.gravity.y());
+    if (!ctx.walls.empty()) {
+      const Vec2 xa(x[a], y[a]);
+      const auto c = ctx.walls.contact(xa, ctx.cells.rank_of_point(xa));
+      f += c.acc;
+      if (c.lost) {
+#pragma omp atomic
+        ++ctx.lost;
+      }
+    }
+    return f;
+  }
+  void operator()(std::size_t a, const Accumulator<D>& acc) const {
+    const Vec2 f = total(a, acc);
+    ax[a] = f.x();
+    ay[a] = f.y();
+  }
+};
+
+/// Continuity (9), with density diffusion when the scene asks for it.
+template <class Kernel, class Store>
+void continuity_pass(StepContext& ctx, const Kernel& k, Store&& store) {
+  const auto& sp = ctx.scene.scheme;
+  if (sp.density_diffusion == "fourtakas") {
+    const DensityDiffusion<D> dd{sp.diffusion_delta, k.h, ctx.scene.fluid.c0, ctx.scene.fluid.rho0, ctx.gravity};
+    run_pass(ctx, k, TermList<D, Continuity<D>, DensityDiffusion<D>>{{Continuity<D>{}, dd}}, store);
+  } else {
+    run_pass(ctx, k, TermList<D, Continuity<D>>{}, store);
+  }
+}
+
+/// The paper's method: Wendland C2, eq. (5), symplectic Euler (sec. 2.2):
+/// (1) F^n from r^n, v^n, rho^n, p^n; (2) v^{n+1} = v^n + dt F^n;
+/// (3) D^{n+1} from r^n and v^{n+1}; (4) rho^{n+1} = rho^n + dt D^{n+1};
+/// (5) r^{n+1} = r^n + dt v^{n+1}. Both passes see r^n, so one neighbour
+/// structure serves both.
+class ImprovedScheme final : public Scheme {
+ public:
+  explicit ImprovedScheme(const Scene& s)
+      : kernel_{s.h()},
+        momentum_{{PressureEnergyConsistent<D>{},
+                   ArtificialViscosity<D>{s.scheme.beta_av, s.h(), s.scheme.eta2_over_h2 * s.h() * s.h()}}} {}
+  const char* name() const override { return "improved"; }
+
+  void step(StepContext& ctx) override {
+    PS& ps = ctx.state.particles;
+    const double dt = ctx.dt;
+    prepare_neighbours(ctx);
+    if (shepard_due(ctx)) shepard(ctx, kernel_);
+    // (1)-(2)
+    ForceStore force(ctx);
+    run_pass(ctx, kernel_, momentum_, force);
+    auto vx = ps.v(0), vy = ps.v(1), ax = ps.acc(0), ay = ps.acc(1);
+    for_owned(ctx, [&](std::size_t i) {
+      vx[i] += dt * ax[i];
+      vy[i] += dt * ay[i];
+    });
+    static constexpr std::array<int, 2> vcols{PS::kV, PS::kV + 1};
+    ctx.domain.refresh_halo(ps, vcols);
+    // (3)-(4)
+    auto rho = ps.rho(), drho = ps.drho();
+    continuity_pass(ctx, kernel_, [&](std::size_t a, const Accumulator<D>& acc) { drho[a] = acc.drho; });
+    for_owned(ctx, [&](std::size_t i) { rho[i] += dt * drho[i]; });
+    equation_of_state(ctx);
+    // (5)
+    auto x = ps.x(0), y = ps.x(1);
+    for_owned(ctx, [&](std::size_t i) {
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+    });
+  }
+
+ private:
+  WendlandC2<D> kernel_;
+  TermList<D, PressureEnergyConsistent<D>, ArtificialViscosity<D>> momentum_;
+};
+
+/// The baseline: cubic spline, eq. (7) with Cleary's viscosity (8), and a
+/// leap-frog in the SPHysics style with one fused neighbour pass per step:
+/// F^n, D^n from r^n and the synchronised estimates v^n, rho^n; then
+/// v^{n+1/2} = v^{n-1/2} + dt F^n (v^0 + dt/2 F^0 at the first step), likewise
+/// rho; r^{n+1} = r^n + dt v^{n+1/2}; v^{n+1} = v^{n+1/2} + dt/2 F^n and
+/// rho^{n+1} = rho^{n+1/2} + dt/2 D^n are the estimates the next pass uses.
+/// Shepard smoothing resets rho^{n-1/2} to the smoothed rho^n.
+class ConventionalScheme final : public Scheme {
+ public:
+  explicit ConventionalScheme(const Scene& s)
+      : kernel_{s.h()},
+        momentum_{{PressureSymmetric<D>{},
+                   ArtificialViscosity<D>{s.scheme.beta_av, s.h(), s.scheme.eta2_over_h2 * s.h() * s.h()},
+                   LaminarViscosity<D>{s.scheme.xi, s.scheme.viscosity, s.scheme.eta2_over_h2 * s.h() * s.h()},
+                   Continuity<D>{}}} {}
+  const char* name() const override { return "conventional"; }
+
+  void step(StepContext& ctx) override {
+    PS& ps = ctx.state.particles;
+    const double dt = ctx.dt;
+    prepare_neighbours(ctx);
+    auto rho = ps.rho(), rhoh = ps.rho_half(), drho = ps.drho();
+    if (shepard_due(ctx)) {
+      shepard(ctx, kernel_);
+      for_owned(ctx, [&](std::size_t i) { rhoh[i] = rho[i]; });
+    }
+    ForceStore force(ctx);
+    const auto& sp = ctx.scene.scheme;
+    auto store = [&](std::size_t a, const Accumulator<D>& acc) {
+      force(a, acc);
+      drho[a] = acc.drho;
+    };
+    if (sp.density_diffusion == "fourtakas") {
+      const DensityDiffusion<D> dd{sp.diffusion_delta, kernel_.h, ctx.scene.fluid.c0, ctx.scene.fluid.rho0,
+                                   ctx.gravity};
+      const auto& [pr, av, lv, co] = momentum_.terms;
+      run_pass(ctx, kernel_,
+               TermList<D, PressureSymmetric<D>, ArtificialViscosity<D>, LaminarViscosity<D>, Continuity<D>,
+                        DensityDiffusion<D>>{{pr, av, lv, co, dd}},
+               store);
+    } else {
+      run_pass(ctx, kernel_, momentum_, store);
+    }
+    auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), ax = ps.acc(0), ay = ps.acc(1);
+    auto x = ps.x(0), y = ps.x(1);
+    const double kick = ctx.state.step == 0 ? 0.5 * dt : dt;
+    for_owned(ctx, [&](std::size_t i) {
+      if (ctx.state.step == 0) {
+        hx[i] = vx[i];
+        hy[i] = vy[i];
+        rhoh[i] = rho[i];
+      }
+      hx[i] += kick * ax[i];
+      hy[i] += kick * ay[i];
+      rhoh[i] += kick * drho[i];
+      x[i] += dt * hx[i];
+      y[i] += dt * hy[i];
+      vx[i] = hx[i] + 0.5 * dt * ax[i];
+      vy[i] = hy[i] + 0.5 * dt * ay[i];
+      rho[i] = rhoh[i] + 0.5 * dt * drho[i];
+    });
+    equation_of_state(ctx);
+  }
+
+ private:
+  CubicSpline<D> kernel_;
+  TermList<D, PressureSymmetric<D>, ArtificialViscosity<D>, LaminarViscosity<D>, Continuity<D>> momentum_;
+};
+
+}  // namespace
+
+std::unique_ptr<Scheme> make_scheme(const Scene& scene) {
+  if (scene.scheme.name == "improved") return std::make_unique<ImprovedScheme>(scene);
+  if (scene.scheme.name == "conventional") return std::make_unique<ConventionalScheme>(scene);
+  throw InputError(scene.source + ": scheme.name = \"" + scene.scheme.name +
+                   "\": must be \"improved\" or \"conventional\"");
+}
+
+}  // namespace reefsph

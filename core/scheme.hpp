@@ -1,0 +1,49 @@
+/// \file scheme.hpp
+/// A scheme is a kernel, a set of pair terms and an integrator, chosen by name
+/// at run time:
+///
+/// | scheme         | kernel          | momentum        | time stepping     |
+/// |----------------|-----------------|-----------------|-------------------|
+/// | "improved"     | Wendland C2 (3) | (5)             | symplectic Euler  |
+/// | "conventional" | cubic spline (4)| (7) + (8)       | leap-frog         |
+///
+/// Both use continuity (9), the equation of state (10), the time step (11),
+/// optional Shepard smoothing (12) and the wall layer (13).
+#pragma once
+
+#include <memory>
+
+#include "core/cell_list.hpp"
+#include "core/domain.hpp"
+#include "core/pair_loop.hpp"
+#include "core/scene.hpp"
+#include "core/state.hpp"
+#include "core/walls.hpp"
+
+namespace reefsph {
+
+/// What a scheme's step works on. Owned by the Simulation.
+struct StepContext {
+  SimState& state;
+  CellList<2>& cells;
+  const Walls& walls;
+  Domain& domain;
+  const Scene& scene;
+  Threading threading;
+  bool reference_loop;  // all-pairs loop instead of cell lists (testing)
+  double dt;
+  Vec2 gravity;
+  long lost = 0;        // particles found behind a wall in this step
+};
+
+class Scheme {
+ public:
+  virtual ~Scheme() = default;
+  virtual const char* name() const = 0;
+  /// Advance the state by one time step of ctx.dt.
+  virtual void step(StepContext& ctx) = 0;
+};
+
+std::unique_ptr<Scheme> make_scheme(const Scene& scene);
+
+}  // namespace reefsph

@@ -1,0 +1,141 @@
+/// \file simulation.cpp
+#include "core/simulation.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/lattice.hpp"
+
+namespace reefsph {
+
+namespace {
+Walls make_walls(const Scene& s) {
+  WallLayer layer{s.layer_width(), s.walls.beta, s.fluid.c0};
+  return Walls(s.walls.lines, layer);
+}
+}  // namespace
+
+Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
+    : scene_(scene), domain_(domain), threading_(threading), walls_(make_walls(scene)), scheme_(make_scheme(scene)) {
+  dt_ = scene_.dt();
+  state_.particles = fill_water(scene_, walls_);
+  if (state_.particles.size() == 0)
+    throw InputError(scene_.source + ": water: the [[water]] regions hold no lattice point at dp = " +
+                     std::to_string(scene_.particles.dp) + " m");
+  // Domain box: explicit, or everything the scene draws plus a margin.
+  if (scene_.domain.explicit_box) {
+    box_lo_ = scene_.domain.min;
+    box_hi_ = scene_.domain.max;
+  } else {
+    box_lo_ = Vec2::Constant(std::numeric_limits<double>::infinity());
+    box_hi_ = -box_lo_;
+    if (!walls_.empty()) walls_.bounds(box_lo_, box_hi_);
+    for (const auto& w : scene_.water)
+      for (const auto& q : w.polygon) {
+        box_lo_ = box_lo_.cwiseMin(q);
+        box_hi_ = box_hi_.cwiseMax(q);
+      }
+    const double margin = 4.0 * scene_.h();
+    box_lo_.array() -= margin;
+    box_hi_.array() += margin;
+  }
+  const double cell = 2.0 * scene_.h();  // kernel support
+  const Vec2 lo = box_lo_ - Vec2::Constant(cell), hi = box_hi_ + Vec2::Constant(cell);
+  cells_.setup(Grid<2>::cover(lo, hi, cell), state_.particles.size());
+  walls_.bind(cells_);
+  state_.particles.reserve(state_.particles.size() + state_.particles.size() / 4 + 64);
+  cells_.reserve(state_.particles.capacity());
+  // Sort once so that the initial state is already in cell order.
+  domain_.exchange(state_.particles);
+  cells_.build(state_.particles);
+}
+
+void Simulation::step() {
+  StepContext ctx{state_, cells_, walls_, domain_, scene_, threading_, scene_.run.loop == "reference",
+                  dt_, Vec2(0.0, -scene_.fluid.g)};
+  scheme_->step(ctx);
+  state_.time += dt_;
+  ++state_.step;
+  lost_since_check_ += ctx.lost;
+  if (lost_since_check_ > 0 || state_.step % scene_.limits.check_interval == 0) check_health();
+}
+
+void Simulation::check_health() {
+  const auto& ps = state_.particles;
+  const double rho0 = scene_.fluid.rho0, c0 = scene_.fluid.c0;
+  const double vmax = scene_.limits.max_speed_over_c0 * c0;
+  std::ostringstream why;
+  long bad = 0;
+  const auto id = ps.id();
+  for (std::size_t i = 0; i < ps.owned() && bad == 0; ++i) {
+    const double x = ps.x(0)[i], y = ps.x(1)[i], u = ps.v(0)[i], w = ps.v(1)[i], r = ps.rho()[i];
+    why.str("");
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(u) || !std::isfinite(w) || !std::isfinite(r)) {
+      why << "particle " << id[i] << " has a non-finite position, velocity or density";
+    } else if (std::abs(r - rho0) / rho0 > scene_.limits.max_density_error) {
+      why << "particle " << id[i] << " density " << r << " kg/m^3 is off rho0 by more than limits.max_density_error = "
+          << scene_.limits.max_density_error;
+    } else if (std::hypot(u, w) > vmax) {
+      why << "particle " << id[i] << " speed " << std::hypot(u, w) << " m/s exceeds limits.max_speed_over_c0 * c0 = "
+          << vmax << " m/s";
+    } else if (x < box_lo_.x() || y < box_lo_.y() || x > box_hi_.x() || y > box_hi_.y()) {
+      why << "particle " << id[i] << " left the domain box at (" << x << ", " << y << ")";
+    } else {
+      continue;
+    }
+    ++bad;
+  }
+  if (bad == 0 && lost_since_check_ > 0)
+    why << lost_since_check_ << " particle(s) went more than the layer width through a wall";
+  const long global_bad = domain_.sum(bad + lost_since_check_);
+  lost_since_check_ = 0;
+  if (global_bad > 0) {
+    std::ostringstream msg;
+    msg << "instability at step " << state_.step << ", t = " << state_.time << " s: " << why.str();
+    throw InstabilityError(msg.str());
+  }
+}
+
+Diagnostics Simulation::diagnostics() {
+  const auto& ps = state_.particles;
+  const double rho0 = scene_.fluid.rho0, c2 = scene_.fluid.c0 * scene_.fluid.c0, g = scene_.fluid.g;
+  Diagnostics d;
+  d.time = state_.time;
+  d.step = state_.step;
+  double mass = 0, px = 0, py = 0, ke = 0, pe = 0, ie = 0, we = 0, vmax = 0, derr = 0;
+  for (std::size_t i = 0; i < ps.owned(); ++i) {
+    const double m = ps.m()[i], u = ps.v(0)[i], w = ps.v(1)[i], r = ps.rho()[i];
+    mass += m;
+    px += m * u;
+    py += m * w;
+    ke += 0.5 * m * (u * u + w * w);
+    pe += m * g * ps.x(1)[i];
+    ie += m * c2 * (std::log(r / rho0) + rho0 / r - 1.0);
+    if (!walls_.empty()) we += m * walls_.contact_all(Vec2(ps.x(0)[i], ps.x(1)[i])).energy;
+    vmax = std::max(vmax, std::hypot(u, w));
+    derr = std::max(derr, std::abs(r - rho0) / rho0);
+  }
+  d.mass = domain_.sum(mass);
+  d.momentum = Vec2(domain_.sum(px), domain_.sum(py));
+  d.kinetic_energy = domain_.sum(ke);
+  d.potential_energy = domain_.sum(pe);
+  d.internal_energy = domain_.sum(ie);
+  d.wall_energy = domain_.sum(we);
+  d.max_speed = domain_.max(vmax);
+  d.max_density_error = domain_.max(derr);
+  return d;
+}
+
+std::size_t Simulation::global_particles() {
+  return static_cast<std::size_t>(domain_.sum(static_cast<long>(state_.particles.owned())));
+}
+
+std::size_t Simulation::memory_bytes() const {
+  const std::size_t per_particle = (ParticleSet<2>::kNumColumns + 1) * sizeof(double) + 2 * sizeof(std::uint64_t) +
+                                   2 * sizeof(std::uint32_t);
+  const std::size_t per_cell = CellList<2>::kStencil * sizeof(std::int32_t) + 4 * sizeof(std::uint32_t);
+  return state_.particles.capacity() * per_particle + cells_.cells() * per_cell;
+}
+
+}  // namespace reefsph

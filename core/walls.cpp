@@ -1,0 +1,146 @@
+/// \file walls.cpp
+/// Repulsive-layer walls, eq. (13). See walls.hpp.
+#include "core/walls.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace reefsph {
+
+namespace {
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+}  // namespace
+
+Walls::Walls(std::vector<Polyline> lines, WallLayer layer) : lines_(std::move(lines)), layer_(layer) {
+  for (const auto& pl : lines_) {
+    if (pl.points.size() < 2) throw std::invalid_argument("wall '" + pl.name + "' needs at least two points");
+    std::vector<Segment> segs;
+    for (std::size_t i = 0; i + 1 < pl.points.size(); ++i) {
+      const Vec2 a = pl.points[i];
+      const Vec2 e = pl.points[i + 1] - a;
+      const double len = e.norm();
+      if (len <= 0.0) throw std::invalid_argument("wall '" + pl.name + "' has two equal consecutive points");
+      const Vec2 t = e / len;
+      segs.push_back({a, t, Vec2(-t.y(), t.x()), len});
+    }
+    for (std::size_t i = 0; i + 1 < segs.size(); ++i)
+      if (cross(segs[i].t, segs[i + 1].t) < 0.0) convex_.push_back({pl.points[i + 1], segs[i].t, segs[i + 1].t});
+    segments_.insert(segments_.end(), segs.begin(), segs.end());
+  }
+}
+
+void Walls::add_vertex(const Vertex& v, const Vec2& x, Contact& c) const {
+  const Vec2 rel = x - v.p;
+  if (rel.dot(v.t_in) <= 0.0 || rel.dot(v.t_out) >= 0.0) return;  // not in the uncovered wedge
+  const double r = rel.norm();
+  const double d = layer_.d;
+  if (r >= d || r <= 0.0) return;
+  const double s = d - r;
+  const double k = layer_.stiffness();
+  c.acc += (k * s / r) * rel;
+  c.energy += 0.5 * k * s * s;
+}
+
+namespace {
+template <class Seg>
+void segment_contact(const Seg& s, const Vec2& x, double d, double k, Walls::Contact& c) {
+  const Vec2 rel = x - s.a;
+  const double along = rel.dot(s.t);
+  if (along < 0.0 || along > s.len) return;
+  const double dist = rel.dot(s.n);
+  if (dist >= d || dist <= -2.0 * d) return;
+  const double pen = d - dist;
+  c.acc += (k * pen) * s.n;
+  c.energy += 0.5 * k * pen * pen;
+  if (dist < -d) c.lost = true;
+}
+}  // namespace
+
+Walls::Contact Walls::contact_all(const Vec2& x) const {
+  Contact c;
+  const double d = layer_.d, k = layer_.stiffness();
+  for (const auto& s : segments_) segment_contact(s, x, d, k, c);
+  for (const auto& v : convex_) add_vertex(v, x, c);
+  return c;
+}
+
+Walls::Contact Walls::contact(const Vec2& x, std::size_t cell) const {
+  Contact c;
+  if (seg_start_.empty()) return contact_all(x);
+  const double d = layer_.d, k = layer_.stiffness();
+  for (auto i = seg_start_[cell]; i < seg_start_[cell + 1]; ++i) segment_contact(segments_[seg_list_[i]], x, d, k, c);
+  for (auto i = vtx_start_[cell]; i < vtx_start_[cell + 1]; ++i) add_vertex(convex_[vtx_list_[i]], x, c);
+  return c;
+}
+
+void Walls::bind(const CellList<2>& cells) {
+  const Grid<2>& grid = cells.grid();
+  // A feature can act in a cell if the cell box, grown by 2d (the reach of the
+  // force and of the loss check), meets the feature's bounding box.
+  const std::size_t nc = grid.cells();
+  std::vector<std::vector<std::uint32_t>> segs(nc), vtxs(nc);
+  const double reach = 2.0 * layer_.d;
+  auto mark = [&](Vec2 lo, Vec2 hi, std::uint32_t idx, std::vector<std::vector<std::uint32_t>>& out) {
+    lo.array() -= reach;
+    hi.array() += reach;
+    std::array<int, 2> c0{grid.coord(0, lo.x()), grid.coord(1, lo.y())};
+    std::array<int, 2> c1{grid.coord(0, hi.x()), grid.coord(1, hi.y())};
+    for (int iy = c0[1]; iy <= c1[1]; ++iy)
+      for (int ix = c0[0]; ix <= c1[0]; ++ix) out[cells.rank_of({ix, iy})].push_back(idx);
+  };
+  for (std::uint32_t i = 0; i < segments_.size(); ++i) {
+    const auto& s = segments_[i];
+    const Vec2 b = s.a + s.len * s.t;
+    mark(s.a.cwiseMin(b), s.a.cwiseMax(b), i, segs);
+  }
+  for (std::uint32_t i = 0; i < convex_.size(); ++i) mark(convex_[i].p, convex_[i].p, i, vtxs);
+  auto flatten = [nc](const std::vector<std::vector<std::uint32_t>>& lists, std::vector<std::uint32_t>& start,
+                      std::vector<std::uint32_t>& flat) {
+    start.assign(nc + 1, 0);
+    flat.clear();
+    for (std::size_t r = 0; r < nc; ++r) {
+      flat.insert(flat.end(), lists[r].begin(), lists[r].end());
+      start[r + 1] = static_cast<std::uint32_t>(flat.size());
+    }
+  };
+  flatten(segs, seg_start_, seg_list_);
+  flatten(vtxs, vtx_start_, vtx_list_);
+}
+
+double Walls::distance(const Vec2& x) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& s : segments_) {
+    const Vec2 rel = x - s.a;
+    const double along = std::clamp(rel.dot(s.t), 0.0, s.len);
+    best = std::min(best, (rel - along * s.t).norm());
+  }
+  return best;
+}
+
+void Walls::bounds(Vec2& lo, Vec2& hi) const {
+  lo = Vec2::Constant(std::numeric_limits<double>::infinity());
+  hi = -lo;
+  for (const auto& pl : lines_)
+    for (const auto& p : pl.points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+}
+
+bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& x) {
+  bool inside = false;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[j];
+    if ((a.y() > x.y()) != (b.y() > x.y())) {
+      const double xc = a.x() + (x.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (x.x() < xc) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+}  // namespace reefsph

@@ -1,0 +1,88 @@
+/// \file walls.hpp
+/// Fixed structures as polylines with the repulsive-layer force, eq. (13).
+///
+/// A wall is a one-sided polyline; the fluid lies on its left (the left normal
+/// of each segment's direction points into the water). A particle closer than
+/// the layer width d to a segment (its foot on the segment) is pushed along the
+/// segment normal with a_n = (beta c0)^2 / d^2 * s, s = d - distance the
+/// penetration into the layer. Tangential motion is free (free slip). At a
+/// vertex that is convex as seen from the water the pushes of the two segments
+/// leave a wedge uncovered; there the push is radial from the vertex. At a
+/// concave vertex the two segments' layers overlap and both push, as a corner
+/// should. A particle more than d behind a segment (within 2d) has gone
+/// through the wall: it is reported as lost. The solid behind a wall must
+/// therefore be at least 2d thick.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/cell_list.hpp"
+#include "core/vec.hpp"
+
+namespace reefsph {
+
+struct Polyline {
+  std::string name;
+  std::vector<Vec2> points;
+};
+
+/// Eq. (13) parameters.
+struct WallLayer {
+  double d = 0.0;     // layer width, m
+  double beta = 1.0;  // tuning parameter of order one
+  double c0 = 0.0;    // speed of sound, m/s
+  double stiffness() const { return (beta * c0) * (beta * c0) / (d * d); }
+};
+
+class Walls {
+ public:
+  Walls() = default;
+  Walls(std::vector<Polyline> lines, WallLayer layer);
+
+  /// Force on one particle at x.
+  struct Contact {
+    Vec2 acc = Vec2::Zero();     // m/s^2
+    double energy = 0.0;         // spring energy per unit mass, J/kg
+    bool lost = false;           // more than d behind a wall
+  };
+  /// Uses the per-cell lists of bind(); `cell` is the Morton rank of x's cell.
+  Contact contact(const Vec2& x, std::size_t cell) const;
+  /// Same result, testing every segment and vertex (reference).
+  Contact contact_all(const Vec2& x) const;
+
+  /// Build per-cell lists of the features that can reach into each cell.
+  void bind(const CellList<2>& cells);
+
+  /// Smallest distance from x to any wall segment, m.
+  double distance(const Vec2& x) const;
+
+  const std::vector<Polyline>& lines() const { return lines_; }
+  const WallLayer& layer() const { return layer_; }
+  bool empty() const { return segments_.empty(); }
+  /// Bounding box of all wall points.
+  void bounds(Vec2& lo, Vec2& hi) const;
+
+ private:
+  struct Segment {
+    Vec2 a, t, n;  // start, unit direction, unit left normal
+    double len;
+  };
+  struct Vertex {
+    Vec2 p, t_in, t_out;  // vertex, directions of the segments before and after
+  };
+  void add_vertex(const Vertex& v, const Vec2& x, Contact& c) const;
+
+  std::vector<Polyline> lines_;
+  WallLayer layer_;
+  std::vector<Segment> segments_;
+  std::vector<Vertex> convex_;  // vertices convex as seen from the water
+  // Per cell (by Morton rank): features within reach, CSR.
+  std::vector<std::uint32_t> seg_start_, seg_list_, vtx_start_, vtx_list_;
+};
+
+/// Even-odd point-in-polygon test (polygon given by its vertices).
+bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& x);
+
+}  // namespace reefsph

@@ -1,0 +1,117 @@
+/// \file snapshot_writer.cpp
+#include "parallel/snapshot_writer.hpp"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace reefsph {
+
+namespace {
+void check(herr_t e, const char* what) {
+  if (e < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
+}
+
+void write_dataset(hid_t group, const char* name, hid_t type, const void* data, std::size_t n, std::size_t cols) {
+  hsize_t dims[2] = {n, cols};
+  const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
+  const hid_t ds = H5Dcreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (ds < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
+  if (n > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
+  H5Dclose(ds);
+  H5Sclose(space);
+}
+}  // namespace
+
+SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir) : dir_(dir) {
+  const auto path = (dir_ / "snapshots.h5").string();
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file_ < 0) throw std::runtime_error("cannot create " + path);
+  const hid_t g = H5Gcreate2(file_, "/snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Gclose(g);
+  H5Fclose(file_);
+  file_ = -1;
+}
+
+SnapshotWriter::~SnapshotWriter() {
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+// The file is open only while a snapshot is written: between snapshots it is
+// closed and complete, so it can be read during a run and survives a crash.
+
+void SnapshotWriter::write(const SimState& st) {
+  const auto& ps = st.particles;
+  const std::size_t n = ps.owned();
+  char name[32];
+  std::snprintf(name, sizeof name, "%06zu", entries_.size());
+  const std::string group = std::string("/snapshots/") + name;
+  const auto path = (dir_ / "snapshots.h5").string();
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (file_ < 0) throw std::runtime_error("cannot reopen " + path);
+  const hid_t g = H5Gcreate2(file_, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (g < 0) throw std::runtime_error("HDF5: cannot create group " + group);
+  {
+    const hid_t sp = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(g, "time", H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    check(H5Awrite(a, H5T_NATIVE_DOUBLE, &st.time), "H5Awrite time");
+    H5Aclose(a);
+    const hid_t b = H5Acreate2(g, "step", H5T_NATIVE_LONG, sp, H5P_DEFAULT, H5P_DEFAULT);
+    check(H5Awrite(b, H5T_NATIVE_LONG, &st.step), "H5Awrite step");
+    H5Aclose(b);
+    H5Sclose(sp);
+  }
+  ids_.assign(ps.id().begin(), ps.id().begin() + static_cast<long>(n));
+  write_dataset(g, "id", H5T_NATIVE_UINT64, ids_.data(), n, 1);
+  buf_.resize(2 * n);
+  for (int field = 0; field < 2; ++field) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (int d = 0; d < 2; ++d) buf_[2 * i + d] = field == 0 ? ps.x(d)[i] : ps.v(d)[i];
+    write_dataset(g, field == 0 ? "position" : "velocity", H5T_NATIVE_DOUBLE, buf_.data(), n, 2);
+  }
+  write_dataset(g, "density", H5T_NATIVE_DOUBLE, ps.rho().data(), n, 1);
+  write_dataset(g, "pressure", H5T_NATIVE_DOUBLE, ps.p().data(), n, 1);
+  H5Gclose(g);
+  check(H5Fclose(file_), "H5Fclose");
+  file_ = -1;
+  entries_.push_back({group, st.time, n});
+  write_xdmf();
+}
+
+void SnapshotWriter::write_xdmf() const {
+  const auto tmp = dir_ / "snapshots.xdmf.tmp";
+  {
+    std::ofstream o(tmp);
+    o.precision(17);
+    o << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+      << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const auto& e : entries_) {
+      const std::string n = std::to_string(e.n);
+      auto item = [&](const std::string& ds, const std::string& dims, const char* type, int prec) {
+        o << "     <DataItem Dimensions=\"" << dims << "\" NumberType=\"" << type << "\" Precision=\"" << prec
+          << "\" Format=\"HDF\">snapshots.h5:" << e.group << "/" << ds << "</DataItem>\n";
+      };
+      o << "   <Grid Name=\"" << e.group.substr(e.group.rfind('/') + 1) << "\" GridType=\"Uniform\">\n"
+        << "    <Time Value=\"" << e.time << "\"/>\n"
+        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
+        << "    <Geometry GeometryType=\"XY\">\n";
+      item("position", n + " 2", "Float", 8);
+      o << "    </Geometry>\n    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n";
+      item("velocity", n + " 2", "Float", 8);
+      o << "    </Attribute>\n    <Attribute Name=\"density\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+      item("density", n, "Float", 8);
+      o << "    </Attribute>\n    <Attribute Name=\"pressure\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+      item("pressure", n, "Float", 8);
+      o << "    </Attribute>\n    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+      item("id", n, "UInt", 8);
+      o << "    </Attribute>\n   </Grid>\n";
+    }
+    o << "  </Grid>\n </Domain>\n</Xdmf>\n";
+    if (!o) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, dir_ / "snapshots.xdmf");
+}
+
+}  // namespace reefsph

@@ -1,0 +1,25 @@
+# GoogleTest suite, registered with CTest. Unit tests run in seconds; the
+# physics regressions (hydrostatic tank, dam break) take a minute or two each
+# in the release build.
+include(GoogleTest)
+
+add_library(reefsph_testing INTERFACE)
+target_link_libraries(reefsph_testing INTERFACE reefsph::core GTest::gtest GTest::gtest_main reefsph_warnings)
+target_compile_definitions(reefsph_testing INTERFACE
+  REEFSPH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  REEFSPH_BINARY="$<TARGET_FILE:reefsph>")
+
+function(reefsph_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE reefsph_testing)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+reefsph_test(test_kernels)
+reefsph_test(test_cell_list)
+reefsph_test(test_pair_terms)
+reefsph_test(test_config)
+reefsph_test(test_cli)
+add_dependencies(test_cli reefsph)
+reefsph_test(test_hydrostatic)
+reefsph_test(test_dam_break)

@@ -1,0 +1,135 @@
+// Cell lists: neighbour sets equal brute force (random clouds, particles on
+// cell edges and at the support radius); the Morton permutation keeps every
+// field of a particle together.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "core/cell_list.hpp"
+#include "core/kernels.hpp"
+#include "core/pair_loop.hpp"
+
+using namespace reefsph;
+
+namespace {
+
+using Pairs = std::set<std::pair<std::uint64_t, std::uint64_t>>;
+
+// A pair "term" that records (id_a, id_b) for every pair the loop visits.
+struct Recorder {
+  static constexpr bool needs_W = false;
+  const std::uint64_t* id;
+  Pairs* out;
+  void operator()(const FieldView<2>&, int a, int b, const PairGeom<2>&, Accumulator<2>&) const {
+    out->insert({id[a], id[b]});
+  }
+};
+
+ParticleSet<2> cloud(std::size_t n, double lo, double hi, double cell, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(lo, hi);
+  std::uniform_int_distribution<int> k(0, static_cast<int>((hi - lo) / cell));
+  ParticleSet<2> ps;
+  ps.resize(n);
+  ps.set_owned(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    // A third of the particles sit exactly on cell edges in x, y or both.
+    double x = u(rng), y = u(rng);
+    if (i % 3 == 1) x = lo + k(rng) * cell;
+    if (i % 3 == 2) y = lo + k(rng) * cell;
+    if (i % 9 == 2) x = lo + k(rng) * cell;
+    ps.x(0)[i] = x;
+    ps.x(1)[i] = y;
+    ps.id()[i] = 1000 + (i * 7919) % n;  // ids not in storage order
+    ps.m()[i] = 1.0;
+    ps.rho()[i] = 1.0;
+  }
+  return ps;
+}
+
+Pairs brute_force(const ParticleSet<2>& ps, double support) {
+  Pairs p;
+  for (std::size_t a = 0; a < ps.size(); ++a)
+    for (std::size_t b = 0; b < ps.size(); ++b) {
+      const double dx = ps.x(0)[a] - ps.x(0)[b], dy = ps.x(1)[a] - ps.x(1)[b];
+      if (dx * dx + dy * dy < support * support) p.insert({ps.id()[a], ps.id()[b]});
+    }
+  return p;
+}
+
+}  // namespace
+
+TEST(CellList, NeighbourSetsEqualBruteForce) {
+  const WendlandC2<2> k{0.05};
+  const double cell = k.support();
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    ParticleSet<2> ps = cloud(1500, 0.0, 1.0, cell, seed);
+    // Add pairs exactly at the support radius and just inside it.
+    const std::size_t n0 = ps.size();
+    ps.resize(n0 + 4);
+    ps.set_owned(n0 + 4);
+    const double xs[4] = {0.3, 0.3 + cell, 0.6, 0.6 + cell * (1 - 1e-12)};
+    for (int i = 0; i < 4; ++i) {
+      ps.x(0)[n0 + i] = xs[i];
+      ps.x(1)[n0 + i] = 0.5;
+      ps.id()[n0 + i] = 9000 + i;
+      ps.m()[n0 + i] = ps.rho()[n0 + i] = 1.0;
+    }
+    const Pairs expected = brute_force(ps, k.support());
+    CellList<2> cl;
+    cl.setup(Grid<2>::cover(Vec2(-0.1, -0.1), Vec2(1.1, 1.1), cell), ps.size());
+    cl.build(ps);
+    Pairs got;
+    pair_loop<2>(cl, field_view(ps), k, Recorder{ps.id().data(), &got}, [](std::size_t, const Accumulator<2>&) {},
+                 Threading::serial);
+    EXPECT_EQ(got, expected) << "seed " << seed;
+    EXPECT_EQ(got.count({9000, 9001}), 0u) << "a pair at exactly 2h is outside the support";
+    EXPECT_EQ(got.count({9002, 9003}), 1u) << "a pair just inside 2h is a neighbour pair";
+  }
+}
+
+TEST(CellList, SortKeepsFieldsTogetherAndOrdersByCellThenId) {
+  const double cell = 0.1;
+  ParticleSet<2> ps = cloud(3000, 0.0, 2.0, cell, 42);
+  auto tag = [](std::uint64_t id, int c) { return static_cast<double>(id) * 10.0 + c; };
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    for (int c = ParticleSet<2>::kV; c < ParticleSet<2>::kNumColumns; ++c) ps.col(c)[i] = tag(ps.id()[i], c);
+  // Remember each id's position to check the positions moved with it.
+  std::map<std::uint64_t, std::pair<double, double>> where;
+  for (std::size_t i = 0; i < ps.size(); ++i) where[ps.id()[i]] = {ps.x(0)[i], ps.x(1)[i]};
+
+  CellList<2> cl;
+  cl.setup(Grid<2>::cover(Vec2(0, 0), Vec2(2, 2), cell), ps.size());
+  cl.build(ps);
+  std::size_t visited = 0;
+  for (std::size_t r = 0; r < cl.cells(); ++r) {
+    for (auto i = cl.begin(r); i < cl.end(r); ++i) {
+      ++visited;
+      const auto id = ps.id()[i];
+      for (int c = ParticleSet<2>::kV; c < ParticleSet<2>::kNumColumns; ++c) ASSERT_EQ(ps.col(c)[i], tag(id, c));
+      ASSERT_EQ(ps.x(0)[i], where[id].first);
+      ASSERT_EQ(ps.x(1)[i], where[id].second);
+      ASSERT_EQ(cl.rank_of_point(Vec2(ps.x(0)[i], ps.x(1)[i])), r) << "particle stored in the wrong cell";
+      if (i > cl.begin(r)) {
+        ASSERT_LT(ps.id()[i - 1], id) << "cell not ordered by id";
+      }
+    }
+    if (r > 0) {
+      ASSERT_EQ(cl.begin(r), cl.end(r - 1)) << "cells are not contiguous in Morton order";
+    }
+  }
+  EXPECT_EQ(visited, ps.size());
+}
+
+TEST(CellList, MortonKeyInterleavesBits) {
+  EXPECT_EQ(morton_key<2>({0, 0}), 0u);
+  EXPECT_EQ(morton_key<2>({1, 0}), 1u);
+  EXPECT_EQ(morton_key<2>({0, 1}), 2u);
+  EXPECT_EQ(morton_key<2>({3, 3}), 15u);
+  EXPECT_EQ(morton_key<2>({4, 0}), 16u);
+  EXPECT_EQ(morton_key<3>({1, 1, 1}), 7u);
+}

@@ -1,0 +1,108 @@
+// The reefsph program: bad scenes exit with code 2 and name the key; a short
+// run writes every output file with the documented columns and conserves
+// mass exactly.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+using namespace std::string_literals;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(REEFSPH_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+  auto d = std::filesystem::temp_directory_path() / ("reefsph_cli_" + name + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(Cli, BadScenesExitTwoAndNameTheKey) {
+  const auto dir = temp_dir("bad");
+  const std::string good = run("show-scene hydrostatic").output;
+  ASSERT_NE(good.find("[particles]"), std::string::npos);
+  struct Case {
+    std::string from, to, key;
+  };
+  const Case cases[] = {
+      {"dp = 0.00625", "", "particles.dp"},                   // missing key
+      {"dp = 0.00625", "dp = \"small\"", "particles.dp"},     // wrong type
+      {"dp = 0.00625", "dp = -0.00625", "particles.dp"},      // negative
+      {"c0 = 50.0", "c0 = 50.0\nmach = 3", "fluid.mach"},     // unknown key
+  };
+  for (const auto& c : cases) {
+    std::string text = good;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    const auto file = dir / "bad.toml";
+    std::ofstream(file) << text;
+    for (const std::string verb : {"check", "run"}) {
+      const std::string extra = verb == "run"s ? " --quiet --out " + (dir / "out").string() : "";
+      const Result r = run(verb + " " + file.string() + extra);
+      EXPECT_EQ(r.code, 2) << verb << ": " << r.output;
+      EXPECT_NE(r.output.find(c.key), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;
+    }
+  }
+  EXPECT_EQ(run("run no-such-scene.toml").code, 2);
+  EXPECT_EQ(run("run hydrostatic --set particles.dp=0").code, 2);
+  EXPECT_EQ(run("run hydrostatic --threads 0").code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "run.json")) << "a rejected scene must not start a run";
+}
+
+TEST(Cli, ShortRunWritesOutputsAndConservesMass) {
+  const auto dir = temp_dir("run");
+  const Result r = run("run dam-break --quiet --threads 2 --set time.end=0.01 --set output.snapshot_interval=0.005 "
+                       "--out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"run.json", "diagnostics.csv", "snapshots.h5", "snapshots.xdmf"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  std::ifstream csv(dir / "diagnostics.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("time,step,mass,momentum_x,momentum_y,kinetic_energy,potential_energy,internal_energy,", 0),
+            0u)
+      << header;
+  EXPECT_NE(header.find("max_speed,max_density_error"), std::string::npos) << header;
+  // Mass: every particle keeps its mass and none is created or destroyed, so
+  // the total is the same sum of the same numbers: exactly equal.
+  std::string line, first, last;
+  while (std::getline(csv, line)) {
+    if (first.empty()) first = line;
+    last = line;
+  }
+  auto column = [](const std::string& l, int k) {
+    std::stringstream s(l);
+    std::string v;
+    for (int i = 0; i <= k; ++i) std::getline(s, v, ',');
+    return v;
+  };
+  EXPECT_EQ(column(first, 2), column(last, 2));
+  EXPECT_NE(column(first, 1), column(last, 1));
+  std::ifstream js(dir / "run.json");
+  const std::string run_json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"code_version\"", "\"particles\": 3200", "\"dt\"", "\"c0\"", "\"steps\"",
+                          "\"wall_seconds\"", "\"particle_steps_per_second\"", "\"threads\": 2", "\"completed\""})
+    EXPECT_NE(run_json.find(key), std::string::npos) << key;
+}

@@ -1,0 +1,111 @@
+// Scene files: bad input is an InputError naming the source, line, key and
+// value; overrides apply; built-in scenes are valid.
+#include <gtest/gtest.h>
+
+#include "core/scene.hpp"
+
+using namespace reefsph;
+
+namespace {
+
+const char* kMinimal = R"toml([time]
+end = 0.1
+[particles]
+dp = 0.01
+[[water]]
+polygon = [[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]]
+)toml";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    Config c = Config::from_string(text, "my.toml");
+    for (const auto& s : sets) c.set(s);
+    read_scene(c);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Config, MinimalSceneTakesDefaults) {
+  Config c = Config::from_string(kMinimal, "my.toml");
+  const Scene s = read_scene(c);
+  EXPECT_EQ(s.scheme.name, "improved");
+  EXPECT_EQ(s.scheme.shepard_interval, 20);
+  EXPECT_DOUBLE_EQ(s.h(), 0.0125);
+  EXPECT_DOUBLE_EQ(s.fluid.c0, 50.0);
+  // Eq. (11): dt = 0.1 min(h/c0, sqrt(h/g)) = 0.1 * 0.0125/50.
+  EXPECT_DOUBLE_EQ(s.dt(), 0.1 * 0.0125 / 50.0);
+  EXPECT_DOUBLE_EQ(s.water[0].surface, 0.1);
+}
+
+TEST(Config, ConventionalDefaultsShepardOff) {
+  Config c = Config::from_string(kMinimal, "my.toml");
+  c.set("scheme.name=conventional");
+  EXPECT_EQ(read_scene(c).scheme.shepard_interval, 0);
+}
+
+TEST(Config, MissingKeyNamesIt) {
+  const std::string e = error_of("[time]\nend = 1.0\n[particles]\nh_over_dp = 1.2\n");
+  EXPECT_NE(e.find("particles.dp"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing"), std::string::npos) << e;
+  EXPECT_NE(e.find("my.toml"), std::string::npos) << e;
+}
+
+TEST(Config, WrongTypeNamesKeyLineAndValue) {
+  std::string text = kMinimal;
+  text.replace(text.find("dp = 0.01"), 9, "dp = \"fine\"");
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("my.toml:4"), std::string::npos) << e;
+  EXPECT_NE(e.find("particles.dp"), std::string::npos) << e;
+  EXPECT_NE(e.find("'fine'"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a number"), std::string::npos) << e;
+}
+
+TEST(Config, OutOfRangeValue) {
+  const std::string e = error_of(kMinimal, {"particles.dp=-0.005"});
+  EXPECT_NE(e.find("--set particles.dp=-0.005"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be > 0"), std::string::npos) << e;
+  EXPECT_NE(error_of(kMinimal, {"scheme.name=magic"}).find("must be one of"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal, {"walls.beta=0"}).find("walls.beta"), std::string::npos);
+}
+
+TEST(Config, UnknownKeyIsAnError) {
+  const std::string e = error_of(std::string(kMinimal) + "[fluid]\nrho = 1000.0\n");
+  EXPECT_NE(e.find("fluid.rho"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("my.toml:8"), std::string::npos) << e;
+  EXPECT_NE(error_of(kMinimal, {"particles.dpp=1"}).find("unknown key"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kMinimal) + "[[water]]\npolygon = [[0,0],[1,0],[1,1]]\ndepth = 2\n")
+                .find("water[1].depth"),
+            std::string::npos);
+}
+
+TEST(Config, SyntaxErrorNamesLine) {
+  const std::string e = error_of("[time]\nend = = 1\n");
+  EXPECT_NE(e.find("my.toml:2"), std::string::npos) << e;
+}
+
+TEST(Config, OverridesApply) {
+  Config c = Config::from_string(kMinimal, "my.toml");
+  c.set("particles.dp=0.005");
+  c.set("fluid.c0=20");
+  c.set("scheme.name=\"conventional\"");
+  const Scene s = read_scene(c);
+  EXPECT_DOUBLE_EQ(s.particles.dp, 0.005);
+  EXPECT_DOUBLE_EQ(s.fluid.c0, 20.0);
+  EXPECT_EQ(s.scheme.name, "conventional");
+  EXPECT_THROW(c.set("no-equals-sign"), InputError);
+}
+
+TEST(Config, BuiltinScenesAreValid) {
+  ASSERT_FALSE(builtin_scenes().empty());
+  for (const auto& b : builtin_scenes()) {
+    Config c = open_scene(b.name, {});
+    const Scene s = read_scene(c);
+    EXPECT_EQ(s.name, b.name);
+  }
+  EXPECT_THROW(open_scene("no-such-scene", {}), InputError);
+}

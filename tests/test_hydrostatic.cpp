@@ -1,0 +1,114 @@
+// Hydrostatic tank, improved scheme, the built-in `hydrostatic` scene as it
+// is (0.25 m of still water in a 0.5 m tank, 40 particles over the depth,
+// c0 = 50 m/s, the default wall layer d = dp/2 and beta = 1, Shepard every 20
+// steps).
+//
+// How long: 3.0 s, i.e. 600 acoustic crossings of the depth (H/c0 = 5 ms) and
+// 3.6 periods of the tank's first sloshing mode (0.84 s), which the start-up
+// transient excites. The pressures are averaged over 11 samples in
+// [2.5 s, 3.0 s], more than half a sloshing period, so the remaining ringing
+// (about +-1% in the interior at 2.5 s) averages out instead of deciding the
+// result. Runs of 4 s showed the same picture; longer runs drift (the bed
+// pressure falls by about 0.5% per second after 2 s, see perf/README.md), which
+// this test does not hide: the bed layer bound below is checked at 3 s.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "sim_support.hpp"
+
+using namespace reefsph;
+using namespace reefsph::testing;
+
+namespace {
+
+struct Sample {
+  double t, lower, bed, side, level, ke;
+};
+
+}  // namespace
+
+TEST(Hydrostatic, ImprovedSchemeHoldsStillWater) {
+  const Scene sc = builtin("hydrostatic");
+  const double dp = sc.particles.dp, H = sc.water[0].surface, L = 0.5, h = sc.h();
+  const double rho0 = sc.fluid.rho0, g = sc.fluid.g;
+  ASSERT_GE(H / dp, 40.0);
+  SerialDomain dom;
+  Simulation sim(sc, dom, Threading::openmp);
+  const std::size_t n0 = sim.state().particles.owned();
+  const std::size_t per_row = static_cast<std::size_t>(std::lround(L / dp));
+
+  auto sample = [&]() {
+    const auto& ps = sim.state().particles;
+    // Pressure against rho0 g (H - y) at the particles' depths, summed over
+    // three groups: the lower half away from the side walls, the bed layer
+    // away from the side walls, and the strips within 2h of a side wall.
+    double p_in = 0, ph_in = 0, p_bed = 0, ph_bed = 0, p_side = 0, ph_side = 0;
+    std::vector<double> ys(ps.x(1).begin(), ps.x(1).begin() + static_cast<long>(ps.owned()));
+    for (std::size_t i = 0; i < ps.owned(); ++i) {
+      const double x = ps.x(0)[i], y = ps.x(1)[i], p = ps.p()[i], ph = rho0 * g * (H - y);
+      if (y >= 0.5 * H) continue;
+      const bool side = x < 2 * h || x > L - 2 * h;
+      if (side) {
+        p_side += p;
+        ph_side += ph;
+      } else {
+        p_in += p;
+        ph_in += ph;
+        if (y < dp) {
+          p_bed += p;
+          ph_bed += ph;
+        }
+      }
+    }
+    // Free-surface level: mean height of the top row of particles.
+    std::nth_element(ys.begin(), ys.end() - static_cast<long>(per_row), ys.end());
+    const double level = std::accumulate(ys.end() - static_cast<long>(per_row), ys.end(), 0.0) / static_cast<double>(per_row);
+    return Sample{sim.state().time, p_in / ph_in - 1, p_bed / ph_bed - 1, p_side / ph_side - 1, level,
+                  sim.diagnostics().kinetic_energy};
+  };
+
+  std::vector<Sample> samples{sample()};
+  const double t_end = 3.0, every = 0.05;
+  double next = every;
+  while (sim.state().time < t_end - 0.5 * sim.dt()) {
+    sim.step();  // throws InstabilityError if a particle crosses a wall
+    if (sim.state().time >= next - 0.5 * sim.dt()) {
+      samples.push_back(sample());
+      next += every;
+    }
+  }
+  ASSERT_EQ(sim.state().particles.owned(), n0);
+
+  double lower = 0, bed = 0, side = 0, n = 0, ke_late = 0, ke_early = 0;
+  for (const auto& s : samples) {
+    if (s.t >= 2.5 - 1e-9) {
+      lower += s.lower;
+      bed += s.bed;
+      side += s.side;
+      ke_late = std::max(ke_late, s.ke);
+      n += 1;
+    }
+    if (s.t <= 1.0) ke_early = std::max(ke_early, s.ke);
+    // The free surface stays within dp/2 of where it started.
+    EXPECT_NEAR(s.level, samples.front().level, 0.5 * dp) << "t = " << s.t;
+  }
+  lower /= n;
+  bed /= n;
+  side /= n;
+  RecordProperty("lower_half_error", std::to_string(lower));
+  RecordProperty("bed_layer_error", std::to_string(bed));
+  RecordProperty("side_strip_error", std::to_string(side));
+  // Measured (this scene, 3 s): lower half +1.3%, bed layer -0.4%, side strips
+  // +6%. The side strips lie within one kernel support of a vertical wall,
+  // where the kernel is cut off and the pressure term pushes particles into
+  // the layer (DESIGN.md 1); they are bounded separately, at 10%.
+  EXPECT_LT(std::abs(lower), 0.02);
+  EXPECT_LT(std::abs(bed), 0.05);
+  EXPECT_LT(std::abs(side), 0.10);
+  // Kinetic energy decays: the start-up transient peaks in the first second;
+  // what is left after 2.5 s is below half of that peak (measured: a fifth).
+  EXPECT_LT(ke_late, 0.5 * ke_early);
+}
