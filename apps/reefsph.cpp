@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("check")) {
       SerialDomain domain;
       Simulation sim(sc, domain, Threading::serial);
-      nlohmann::json j = scene_parameters(sc);
+      nlohmann::ordered_json j = scene_parameters(sc);
       j["derived"] = derived_values(sim);
       std::cout << "# " << sc.source << ": valid\n" << as_text(j);
       return kSuccess;

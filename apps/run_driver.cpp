@@ -78,7 +78,7 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
   Simulation sim(scene, domain, opt.threads > 1 ? Threading::openmp : Threading::serial);
   const double setup_s = std::chrono::duration<double>(Clock::now() - t_setup).count();
 
-  nlohmann::json run;
+  nlohmann::ordered_json run;
   run["code_version"] = code_version();
   run["command"] = opt.command_line;
   run["started"] = utc_now();

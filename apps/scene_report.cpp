@@ -6,15 +6,15 @@
 namespace reefsph {
 
 namespace {
-nlohmann::json points(const std::vector<Vec2>& pts) {
-  auto a = nlohmann::json::array();
+nlohmann::ordered_json points(const std::vector<Vec2>& pts) {
+  auto a = nlohmann::ordered_json::array();
   for (const auto& p : pts) a.push_back({p.x(), p.y()});
   return a;
 }
 }  // namespace
 
-nlohmann::json scene_parameters(const Scene& s) {
-  nlohmann::json j;
+nlohmann::ordered_json scene_parameters(const Scene& s) {
+  nlohmann::ordered_json j;
   j["scene"] = {{"name", s.name}, {"description", s.description}, {"source", s.source}};
   j["time"] = {{"end", s.time.end}, {"dt_factor", s.time.dt_factor}};
   j["output"] = {{"snapshot_interval", s.output.snapshot_interval},
@@ -32,10 +32,10 @@ nlohmann::json scene_parameters(const Scene& s) {
                  {"xi", s.scheme.xi},
                  {"density_diffusion", s.scheme.density_diffusion},
                  {"diffusion_delta", s.scheme.diffusion_delta}};
-  auto lines = nlohmann::json::array();
+  auto lines = nlohmann::ordered_json::array();
   for (const auto& l : s.walls.lines) lines.push_back({{"name", l.name}, {"points", points(l.points)}});
   j["walls"] = {{"layer_width_over_dp", s.walls.layer_width_over_dp}, {"beta", s.walls.beta}, {"line", lines}};
-  auto water = nlohmann::json::array();
+  auto water = nlohmann::ordered_json::array();
   for (const auto& w : s.water)
     water.push_back({{"name", w.name}, {"polygon", points(w.polygon)}, {"surface", w.surface}});
   j["water"] = water;
@@ -48,10 +48,10 @@ nlohmann::json scene_parameters(const Scene& s) {
   return j;
 }
 
-nlohmann::json derived_values(Simulation& sim) {
+nlohmann::ordered_json derived_values(Simulation& sim) {
   const Scene& s = sim.scene();
   const WallLayer& wl = sim.walls().layer();
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["particles"] = sim.global_particles();
   j["particle_mass"] = s.fluid.rho0 * s.particles.dp * s.particles.dp;
   j["h"] = s.h();
@@ -69,7 +69,7 @@ nlohmann::json derived_values(Simulation& sim) {
   return j;
 }
 
-std::string as_text(const nlohmann::json& j) {
+std::string as_text(const nlohmann::ordered_json& j) {
   std::ostringstream o;
   for (const auto& [section, body] : j.items()) {
     if (body.is_object()) {

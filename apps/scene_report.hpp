@@ -14,10 +14,10 @@ namespace reefsph {
 const char* code_version();
 
 /// Every resolved scene parameter, one object per module.
-nlohmann::json scene_parameters(const Scene& s);
+nlohmann::ordered_json scene_parameters(const Scene& s);
 /// Particle count, h, c0, dt, steps, wall stiffness, memory, cells.
-nlohmann::json derived_values(Simulation& sim);
+nlohmann::ordered_json derived_values(Simulation& sim);
 /// `[section]` / `key = value` rendering of a JSON object of objects.
-std::string as_text(const nlohmann::json& j);
+std::string as_text(const nlohmann::ordered_json& j);
 
 }  // namespace reefsph

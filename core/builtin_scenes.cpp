@@ -80,7 +80,7 @@ beta = 1.0
 
 [[walls.line]]
 name = "tank"
-points = [[0.0, 0.584], [0.0, 0.0], [0.584, 0.0], [0.584, 0.584]]
+points = [[0.0, 1.46], [0.0, 0.0], [0.584, 0.0], [0.584, 1.46]]   # walls 10a high: the run-up jet climbs past 6a
 
 [[water]]
 name = "column"
