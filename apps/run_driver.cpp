@@ -42,14 +42,16 @@ class DiagnosticsCsv {
  public:
   explicit DiagnosticsCsv(const std::filesystem::path& path) : out_(path) {
     if (!out_) throw std::runtime_error("cannot write " + path.string());
-    out_ << "time,step,mass,momentum_x,momentum_y,kinetic_energy,potential_energy,internal_energy,wall_energy,"
-            "max_speed,max_density_error\n";
+    // The first ten columns are an interface users' scripts rely on; new
+    // columns go at the end.
+    out_ << "time,step,mass,momentum_x,momentum_y,kinetic_energy,potential_energy,internal_energy,"
+            "max_speed,max_density_error,wall_energy\n";
   }
   void write(const Diagnostics& d) {
     char line[512];
-    std::snprintf(line, sizeof line, "%.9g,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.9g,%.9g\n", d.time,
+    std::snprintf(line, sizeof line, "%.9g,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.9g,%.9g,%.17g\n", d.time,
                   d.step, d.mass, d.momentum.x(), d.momentum.y(), d.kinetic_energy, d.potential_energy,
-                  d.internal_energy, d.wall_energy, d.max_speed, d.max_density_error);
+                  d.internal_energy, d.max_speed, d.max_density_error, d.wall_energy);
     out_ << line;
     out_.flush();
   }

@@ -81,10 +81,11 @@ TEST(Cli, ShortRunWritesOutputsAndConservesMass) {
   std::ifstream csv(dir / "diagnostics.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header.rfind("time,step,mass,momentum_x,momentum_y,kinetic_energy,potential_energy,internal_energy,", 0),
+  EXPECT_EQ(header.rfind("time,step,mass,momentum_x,momentum_y,kinetic_energy,potential_energy,internal_energy,"
+                         "max_speed,max_density_error",
+                         0),
             0u)
       << header;
-  EXPECT_NE(header.find("max_speed,max_density_error"), std::string::npos) << header;
   // Mass: every particle keeps its mass and none is created or destroyed, so
   // the total is the same sum of the same numbers: exactly equal.
   std::string line, first, last;
