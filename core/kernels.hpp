@@ -27,33 +27,39 @@ template <int D>
 struct WendlandC2 {
   static_assert(D == 2 || D == 3, "WendlandC2 is defined for 2D and 3D");
   double h;
+  // Derived once, so the pair loops do no division: 1/h, alpha, alpha/h^2.
+  double inv_h, a0, a2;
 
-  constexpr double alpha() const {
+  constexpr explicit WendlandC2(double h_)
+      : h(h_), inv_h(1.0 / h_), a0(norm(h_)), a2(norm(h_) / (h_ * h_)) {}
+
+  static constexpr double norm(double h) {
     constexpr double pi = std::numbers::pi;
     return D == 2 ? 7.0 / (4.0 * pi * h * h) : 21.0 / (16.0 * pi * h * h * h);
   }
+  constexpr double alpha() const { return a0; }
   constexpr double support() const { return 2.0 * h; }
 
   /// W(r); zero outside the support.
   constexpr double W(double r) const {
-    const double q = r / h;
+    const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
     const double t = 1.0 - 0.5 * q;
-    return alpha() * detail::ipow(t, 4) * (2.0 * q + 1.0);
+    return a0 * detail::ipow(t, 4) * (2.0 * q + 1.0);
   }
   /// dW/dr = alpha/h * (-5 q (1 - q/2)^3).
   constexpr double dWdr(double r) const {
-    const double q = r / h;
+    const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
     const double t = 1.0 - 0.5 * q;
-    return alpha() / h * (-5.0 * q * t * t * t);
+    return a0 * inv_h * (-5.0 * q * t * t * t);
   }
   /// (dW/dr)/r, finite at r = 0: grad_a W_ab = F(r) * (r_a - r_b).
   constexpr double F(double r) const {
-    const double q = r / h;
+    const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
     const double t = 1.0 - 0.5 * q;
-    return alpha() / (h * h) * (-5.0 * t * t * t);
+    return a2 * (-5.0 * t * t * t);
   }
 };
 
@@ -62,35 +68,40 @@ template <int D>
 struct CubicSpline {
   static_assert(D == 2 || D == 3, "CubicSpline is defined for 2D and 3D");
   double h;
+  double inv_h, a0, a2;  // 1/h, alpha, alpha/h^2
 
-  constexpr double alpha() const {
+  constexpr explicit CubicSpline(double h_)
+      : h(h_), inv_h(1.0 / h_), a0(norm(h_)), a2(norm(h_) / (h_ * h_)) {}
+
+  static constexpr double norm(double h) {
     constexpr double pi = std::numbers::pi;
     return D == 2 ? 10.0 / (7.0 * pi * h * h) : 1.0 / (pi * h * h * h);
   }
+  constexpr double alpha() const { return a0; }
   constexpr double support() const { return 2.0 * h; }
 
   constexpr double W(double r) const {
-    const double q = r / h;
+    const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
-    if (q <= 1.0) return alpha() * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    if (q <= 1.0) return a0 * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
     const double t = 2.0 - q;
-    return alpha() * 0.25 * t * t * t;
+    return a0 * 0.25 * t * t * t;
   }
   constexpr double dWdr(double r) const {
-    const double q = r / h;
+    const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
-    if (q <= 1.0) return alpha() / h * (-3.0 * q + 2.25 * q * q);
+    if (q <= 1.0) return a0 * inv_h * (-3.0 * q + 2.25 * q * q);
     const double t = 2.0 - q;
-    return alpha() / h * (-0.75 * t * t);
+    return a0 * inv_h * (-0.75 * t * t);
   }
   /// (dW/dr)/r. The cubic spline's gradient at r -> 0 is -3 alpha/h^2 * r/r:
   /// finite, so F is finite too.
   constexpr double F(double r) const {
-    const double q = r / h;
+    const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
-    if (q <= 1.0) return alpha() / (h * h) * (-3.0 + 2.25 * q);
+    if (q <= 1.0) return a2 * (-3.0 + 2.25 * q);
     const double t = 2.0 - q;
-    return alpha() / (h * h) * (-0.75 * t * t / q);
+    return a2 * (-0.75 * t * t / q);
   }
 };
 
