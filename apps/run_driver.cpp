@@ -9,6 +9,7 @@
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <map>
 
 #include "apps/scene_report.hpp"
 #include "core/simulation.hpp"
@@ -71,6 +72,109 @@ std::string duration(double s) {
   return buf;
 }
 
+/// gauges.csv and paddle.csv, one row per gauge interval; the records are
+/// kept for the wave analysis at the end (waves.json).
+class WaveRecorder {
+ public:
+  WaveRecorder(const std::filesystem::path& dir, const Scene& sc, bool paddle) : sc_(sc) {
+    if (!sc.gauges.points.empty()) {
+      gauges_.open(dir / "gauges.csv");
+      gauges_ << "time";
+      for (const auto& [name, x] : sc.gauges.points) gauges_ << "," << name;
+      gauges_ << "\n";
+      records_.resize(sc.gauges.points.size());
+    }
+    if (paddle) {
+      paddle_.open(dir / "paddle.csv");
+      paddle_ << "time,position,velocity,eta_d,eta_0\n";
+    }
+  }
+  void write(const Simulation& sim) {
+    const double t = sim.state().time;
+    char buf[64];
+    if (gauges_.is_open()) {
+      sim.gauge_elevations(eta_);
+      std::snprintf(buf, sizeof buf, "%.9g", t);
+      gauges_ << buf;
+      for (std::size_t i = 0; i < eta_.size(); ++i) {
+        std::snprintf(buf, sizeof buf, ",%.9g", eta_[i]);
+        gauges_ << buf;
+        records_[i].push_back(eta_[i]);
+      }
+      gauges_ << "\n";
+      gauges_.flush();
+      times_.push_back(t);
+    }
+    if (paddle_.is_open()) {
+      const auto& p = sim.state().paddle;
+      char line[160];
+      std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g,%.9g\n", t, sim.paddle_position(), p.v, p.eta_d,
+                    p.eta_0);
+      paddle_ << line;
+      paddle_.flush();
+    }
+  }
+  /// Zero up-crossing analysis of every gauge after the ramp has passed it.
+  nlohmann::ordered_json analysis(const Simulation& sim) const {
+    nlohmann::ordered_json j;
+    const auto& w = sc_.wave;
+    if (w.enabled) {
+      j["target"] = {{"case", w.case_name}, {"height", w.height}, {"period", w.period}, {"depth", w.depth},
+                     {"wave_number", sim.wave_number()}, {"piston_transfer_A", sim.transfer()}};
+    }
+    // A gauge is read from the end of the ramp plus the time the wave front
+    // needs to reach it at the linear group velocity.
+    double cg = 0.0, ramp_end = 0.0;
+    if (w.enabled) {
+      const double K = sim.wave_number(), kd = K * w.depth;
+      cg = 0.5 * (1.0 + 2.0 * kd / std::sinh(2.0 * kd)) * sim.target().omega() / K;
+      ramp_end = w.ramp_periods * w.period;
+    }
+    std::map<std::string, double> mean_h;
+    auto gauges = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < records_.size(); ++i) {
+      const auto& [name, x] = sc_.gauges.points[i];
+      const double from = ramp_end + (cg > 0.0 ? std::abs(x - sim.paddle_scene_x()) / cg : 0.0);
+      std::vector<double> t, e;
+      for (std::size_t k = 0; k < times_.size(); ++k)
+        if (std::isfinite(records_[i][k])) {
+          t.push_back(times_[k]);
+          e.push_back(records_[i][k]);
+        }
+      const auto waves = zero_upcrossing(t, e, from);
+      double hs = 0.0, ts = 0.0;
+      auto heights = nlohmann::ordered_json::array();
+      for (const auto& wv : waves) {
+        hs += wv.height;
+        ts += wv.period;
+        heights.push_back({{"start", wv.start}, {"height", wv.height}, {"period", wv.period}});
+      }
+      const double n = static_cast<double>(waves.size());
+      nlohmann::ordered_json g = {{"x", x}, {"analysed_from", from}, {"waves", waves.size()}};
+      if (n > 0) {
+        g["mean_height"] = hs / n;
+        g["mean_period"] = ts / n;
+        mean_h[name] = hs / n;
+      }
+      g["zero_upcrossing"] = heights;
+      gauges[name] = g;
+    }
+    if (mean_h.count("W2") && mean_h["W2"] > 0.0) {
+      j["reference_gauge"] = "W2";
+      for (auto& [name, g] : gauges.items())
+        if (mean_h.count(name)) g["ratio_to_W2"] = mean_h[name] / mean_h["W2"];
+    }
+    j["gauges"] = gauges;
+    return j;
+  }
+
+ private:
+  const Scene& sc_;
+  std::ofstream gauges_, paddle_;
+  std::vector<double> eta_, times_;
+  std::vector<std::vector<double>> records_;
+};
+
 }  // namespace
 
 int run_scene(const Scene& scene, const RunOptions& opt) {
@@ -93,6 +197,7 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
   write_atomically(run_json, run.dump(2) + "\n");
 
   DiagnosticsCsv diag(opt.out / "diagnostics.csv");
+  WaveRecorder waves(opt.out, scene, sim.has_wave_maker());
   SnapshotWriter snaps(opt.out);
   const long total_steps = scene.steps();
   const double dt = sim.dt();
@@ -106,11 +211,13 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
     }
     return false;
   };
-  long next_snap = 0, next_diag = 0;
+  long next_snap = 0, next_diag = 0, next_gauge = 0;
   due(scene.output.snapshot_interval, next_snap);
   due(scene.output.diagnostics_interval, next_diag);
+  due(scene.gauges.interval, next_gauge);
   snaps.write(sim.state());
   diag.write(sim.diagnostics());
+  waves.write(sim);
 
   const bool progress = !opt.quiet && isatty(STDERR_FILENO);
   const auto t0 = Clock::now();
@@ -123,6 +230,7 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
       sim.step();
       const bool last = s + 1 == total_steps;
       if (due(scene.output.diagnostics_interval, next_diag) || last) diag.write(sim.diagnostics());
+      if (due(scene.gauges.interval, next_gauge)) waves.write(sim);
       if ((scene.output.snapshot_interval > 0.0 && due(scene.output.snapshot_interval, next_snap)) || last)
         snaps.write(sim.state());
       const auto now = Clock::now();
@@ -154,6 +262,8 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
                    {"snapshots", snaps.count()},
                    {"particle_steps_per_second",
                     wall > 0 ? static_cast<double>(steps) * static_cast<double>(sim.global_particles()) / wall : 0.0}};
+  if (sim.has_wave_maker() || !scene.gauges.points.empty())
+    write_atomically(opt.out / "waves.json", waves.analysis(sim).dump(2) + "\n");
   write_atomically(run_json, run.dump(2) + "\n");
   return code;
 }

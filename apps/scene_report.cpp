@@ -1,6 +1,7 @@
 /// \file scene_report.cpp
 #include "apps/scene_report.hpp"
 
+#include <numbers>
 #include <sstream>
 
 namespace reefsph {
@@ -44,6 +45,19 @@ nlohmann::ordered_json scene_parameters(const Scene& s) {
   j["limits"] = {{"max_density_error", s.limits.max_density_error},
                  {"max_speed_over_c0", s.limits.max_speed_over_c0},
                  {"check_interval", s.limits.check_interval}};
+  if (s.wave.enabled)
+    j["wave"] = {{"case", s.wave.case_name},
+                 {"height", s.wave.height},
+                 {"period", s.wave.period},
+                 {"depth", s.wave.depth},
+                 {"paddle", s.wave.paddle},
+                 {"ramp_periods", s.wave.ramp_periods},
+                 {"drift_periods", s.wave.drift_periods},
+                 {"eta0_offset_over_dp", s.wave.eta0_offset_over_dp},
+                 {"absorbing", s.wave.absorbing}};
+  auto gauges = nlohmann::ordered_json::array();
+  for (const auto& [name, x] : s.gauges.points) gauges.push_back({{"name", name}, {"x", x}});
+  j["gauges"] = {{"interval", s.gauges.interval}, {"still_level", s.gauges.still_level}, {"point", gauges}};
   j["run"] = {{"loop", s.run.loop}};
   return j;
 }
@@ -66,6 +80,15 @@ nlohmann::ordered_json derived_values(Simulation& sim) {
   j["memory_bytes"] = sim.memory_bytes();
   j["kernel"] = s.scheme.name == "improved" ? "wendland-c2" : "cubic-spline";
   j["integrator"] = s.scheme.name == "improved" ? "symplectic-euler" : "leap-frog";
+  if (sim.has_wave_maker()) {
+    const double K = sim.wave_number();
+    j["wave_number"] = K;
+    j["wavelength"] = 2.0 * std::numbers::pi / K;
+    j["kh"] = K * s.wave.depth;
+    j["piston_transfer_A"] = sim.transfer();
+    j["paddle_stroke"] = s.wave.height / sim.transfer();
+    j["wave_height_over_dp"] = s.wave.height / s.particles.dp;
+  }
   return j;
 }
 

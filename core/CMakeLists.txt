@@ -8,6 +8,8 @@ add_library(reefsph_core STATIC
   scheme.cpp
   simulation.cpp
   walls.cpp
+  waves.cpp
+  gauges.cpp
 )
 add_library(reefsph::core ALIAS reefsph_core)
 target_include_directories(reefsph_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -100,6 +100,53 @@ LimitParams LimitParams::read(Section s) {
   return p;
 }
 
+namespace {
+struct TableCase {
+  const char* name;
+  double height, period;
+};
+// Table 1 of the paper: the hydraulic model test conditions.
+constexpr TableCase kCases[] = {{"A1", 0.02, 1.5}, {"A2", 0.03, 2.0}, {"A3", 0.04, 1.5}, {"A4", 0.06, 2.0}};
+}  // namespace
+
+WaveParams WaveParams::read(Section s) {
+  WaveParams p;
+  if (!s.present()) return p;
+  p.enabled = true;
+  p.case_name = s.text("case", "custom", {"A1", "A2", "A3", "A4", "custom"});
+  double h0 = 0.0, t0 = 0.0;
+  for (const auto& c : kCases)
+    if (p.case_name == c.name) {
+      h0 = c.height;
+      t0 = c.period;
+    }
+  // Explicit values win over the case's; the case is then reported as custom.
+  const bool named = p.case_name != "custom";
+  p.height = s.real("height", named ? std::optional<double>(h0) : std::nullopt, Range::positive());
+  p.period = s.real("period", named ? std::optional<double>(t0) : std::nullopt, Range::positive());
+  if (named && (p.height != h0 || p.period != t0)) p.case_name = "custom";
+  p.depth = s.real("depth", std::nullopt, Range::positive());
+  p.paddle = s.text("paddle", std::nullopt, {});
+  p.ramp_periods = s.real("ramp_periods", 2.0, Range::non_negative());
+  p.drift_periods = s.real("drift_periods", 10.0, Range::non_negative());
+  p.eta0_offset_over_dp = s.real("eta0_offset_over_dp", 2.0, Range::non_negative());
+  p.absorbing = s.boolean("absorbing", true);
+  return p;
+}
+
+GaugeParams GaugeParams::read(Section s, double default_interval, double default_level) {
+  GaugeParams p;
+  p.interval = s.real("interval", default_interval, Range::positive());
+  p.still_level = s.real("still_level", default_level);
+  for (auto& t : s.tables("point")) {
+    const std::string name = t.text("name", std::nullopt, {});
+    for (const auto& q : p.points)
+      if (q.first == name) t.fail("name", "two gauges have the same name");
+    p.points.emplace_back(name, t.real("x", std::nullopt));
+  }
+  return p;
+}
+
 RunParams RunParams::read(Section s) {
   RunParams p;
   p.loop = s.text("loop", "cells", {"cells", "reference"});
@@ -134,6 +181,13 @@ Scene read_scene(Config& cfg) {
   if (sc.water.empty()) root.fail("water", "at least one [[water]] region is required");
   sc.domain = DomainParams::read(root.table("domain"));
   sc.limits = LimitParams::read(root.table("limits"));
+  sc.wave = WaveParams::read(root.table("wave"));
+  if (sc.wave.enabled) {
+    bool found = false;
+    for (const auto& l : sc.walls.lines) found = found || l.name == sc.wave.paddle;
+    if (!found) root.table("wave").fail("paddle", "names no [[walls.line]] of this scene");
+  }
+  sc.gauges = GaugeParams::read(root.table("gauges"), sc.time.end / 1000.0, sc.water.front().surface);
   sc.run = RunParams::read(root.table("run"));
   cfg.check_all_used();
   return sc;

@@ -87,6 +87,30 @@ struct LimitParams {
   static LimitParams read(Section s);
 };
 
+/// [wave]: the absorbing piston wave maker of eqs. (14)-(16). Absent = no
+/// wave maker.
+struct WaveParams {
+  bool enabled = false;
+  std::string case_name;            // "A1".."A4" (Table 1) or "custom"
+  double height = 0.0;              // target wave height H, m
+  double period = 0.0;              // T, s
+  double depth = 0.0;               // still-water depth at the paddle, m
+  std::string paddle;               // name of the [[walls.line]] that moves
+  double ramp_periods = 2.0;        // target ramped in over this many periods
+  double drift_periods = 10.0;      // paddle drift restoring time, in periods; 0 = off
+  double eta0_offset_over_dp = 2.0; // eta_0 is read this far in front of the paddle
+  bool absorbing = true;            // eq. (14) with 2 eta_D - eta_0; false: eta_D alone
+  static WaveParams read(Section s);
+};
+
+/// [gauges]
+struct GaugeParams {
+  double interval = 0.0;            // s between rows of gauges.csv (and paddle.csv)
+  double still_level = 0.0;         // still-water level, m (default: first water region's surface)
+  std::vector<std::pair<std::string, double>> points;  // [[gauges.point]] name, x
+  static GaugeParams read(Section s, double default_interval, double default_level);
+};
+
 /// [run]
 struct RunParams {
   std::string loop = "cells";  // "cells" (production) | "reference" (all pairs)
@@ -106,6 +130,8 @@ struct Scene {
   std::vector<WaterRegion> water;
   DomainParams domain;
   LimitParams limits;
+  WaveParams wave;
+  GaugeParams gauges;
   RunParams run;
 
   double h() const { return particles.h_over_dp * particles.dp; }

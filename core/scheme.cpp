@@ -36,12 +36,6 @@ void for_owned(StepContext& ctx, Fn&& fn) {
   for (long i = 0; i < n; ++i) fn(static_cast<std::size_t>(i));
 }
 
-/// Migrate, rebuild the halo and sort into cell order at the current positions.
-void prepare_neighbours(StepContext& ctx) {
-  ctx.domain.exchange(ctx.state.particles);
-  ctx.cells.build(ctx.state.particles);
-}
-
 /// Eq. (10): p = c0^2 (rho - rho0), for owned particles.
 void equation_of_state(StepContext& ctx) {
   PS& ps = ctx.state.particles;
@@ -131,7 +125,6 @@ class ImprovedScheme final : public Scheme {
   void step(StepContext& ctx) override {
     PS& ps = ctx.state.particles;
     const double dt = ctx.dt;
-    prepare_neighbours(ctx);
     if (shepard_due(ctx)) shepard(ctx, kernel_);
     // (1)-(2)
     ForceStore force(ctx);
@@ -181,7 +174,6 @@ class ConventionalScheme final : public Scheme {
   void step(StepContext& ctx) override {
     PS& ps = ctx.state.particles;
     const double dt = ctx.dt;
-    prepare_neighbours(ctx);
     auto rho = ps.rho(), rhoh = ps.rho_half(), drho = ps.drho();
     if (shepard_due(ctx)) {
       shepard(ctx, kernel_);

@@ -40,7 +40,9 @@ class Scheme {
  public:
   virtual ~Scheme() = default;
   virtual const char* name() const = 0;
-  /// Advance the state by one time step of ctx.dt.
+  /// Advance the state by one time step of ctx.dt. On entry the particles
+  /// are sorted into ctx.cells at the current positions and the halo is
+  /// complete (Simulation::step does that).
   virtual void step(StepContext& ctx) = 0;
 };
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/gauges.hpp"
 #include "core/lattice.hpp"
 
 namespace reefsph {
@@ -40,6 +41,18 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
     box_lo_.array() -= margin;
     box_hi_.array() += margin;
   }
+  gauge_kernel_ = WendlandC2<2>(scene_.h());
+  if (scene_.wave.enabled) {
+    const auto& w = scene_.wave;
+    paddle_line_ = walls_.find(w.paddle);
+    walls_.make_moving(static_cast<std::size_t>(paddle_line_));
+    paddle_x0_ = std::numeric_limits<double>::infinity();
+    for (const auto& q : walls_.lines()[static_cast<std::size_t>(paddle_line_)].points)
+      paddle_x0_ = std::min(paddle_x0_, q.x());
+    target_ = TargetWave{w.height, w.period, w.ramp_periods};
+    wave_K_ = reefsph::wave_number(target_.omega(), w.depth, scene_.fluid.g);
+    wave_A_ = piston_transfer(wave_K_, w.depth);
+  }
   const double cell = 2.0 * scene_.h();  // kernel support
   const Vec2 lo = box_lo_ - Vec2::Constant(cell), hi = box_hi_ + Vec2::Constant(cell);
   cells_.setup(Grid<2>::cover(lo, hi, cell), state_.particles.size());
@@ -51,10 +64,38 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
   cells_.build(state_.particles);
 }
 
+void Simulation::drive_paddle() {
+  auto& pd = state_.paddle;
+  const auto& w = scene_.wave;
+  const double x_read = paddle_x0_ + pd.x + w.eta0_offset_over_dp * scene_.particles.dp;
+  const double eta0 = elevation_at(x_read);
+  pd.eta_0 = std::isfinite(eta0) ? eta0 : 0.0;
+  pd.eta_d = target_.eta(state_.time);
+  const double drive = w.absorbing ? 2.0 * pd.eta_d - pd.eta_0 : pd.eta_d;
+  // Eq. (14), plus a weak restoring term -x/(n T) that bounds the drift the
+  // law picks up from any offset of the settled still-water level.
+  pd.v = target_.omega() / wave_A_ * drive;
+  if (w.drift_periods > 0.0) pd.v -= pd.x / (w.drift_periods * w.period);
+  walls_.move(static_cast<std::size_t>(paddle_line_), Vec2(pd.x, 0.0));
+}
+
+double Simulation::elevation_at(double x) const {
+  return surface_height(state_.particles, cells_, gauge_kernel_, x) - scene_.gauges.still_level;
+}
+
+void Simulation::gauge_elevations(std::vector<double>& out) const {
+  out.resize(scene_.gauges.points.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = elevation_at(scene_.gauges.points[i].second);
+}
+
 void Simulation::step() {
+  domain_.exchange(state_.particles);
+  cells_.build(state_.particles);
+  if (paddle_line_ >= 0) drive_paddle();
   StepContext ctx{state_, cells_, walls_, domain_, scene_, threading_, scene_.run.loop == "reference",
                   dt_, Vec2(0.0, -scene_.fluid.g)};
   scheme_->step(ctx);
+  if (paddle_line_ >= 0) state_.paddle.x += dt_ * state_.paddle.v;
   state_.time += dt_;
   ++state_.step;
   lost_since_check_ += ctx.lost;

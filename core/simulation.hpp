@@ -8,6 +8,8 @@
 #include <string>
 
 #include "core/cell_list.hpp"
+#include "core/kernels.hpp"
+#include "core/waves.hpp"
 #include "core/domain.hpp"
 #include "core/scene.hpp"
 #include "core/scheme.hpp"
@@ -48,6 +50,21 @@ class Simulation {
 
   Diagnostics diagnostics();
 
+  /// Free-surface elevation above the still-water level at every gauge of
+  /// the scene, in scene order (NaN at a dry gauge), m.
+  void gauge_elevations(std::vector<double>& out) const;
+  /// Elevation at any x, m.
+  double elevation_at(double x) const;
+
+  bool has_wave_maker() const { return paddle_line_ >= 0; }
+  /// Paddle position now (scene position + displacement), and where it started, m.
+  double paddle_position() const { return paddle_x0_ + state_.paddle.x; }
+  double paddle_scene_x() const { return paddle_x0_; }
+  /// Linear theory of the target wave at the paddle: K (eq. 16) and A (eq. 15).
+  double wave_number() const { return wave_K_; }
+  double transfer() const { return wave_A_; }
+  const TargetWave& target() const { return target_; }
+
   const Scene& scene() const { return scene_; }
   SimState& state() { return state_; }
   const SimState& state() const { return state_; }
@@ -69,8 +86,16 @@ class Simulation {
   Walls walls_;
   CellList<2> cells_;
   std::unique_ptr<Scheme> scheme_;
+  /// Eq. (14): set the paddle velocity from eta_D and eta_0 at this step.
+  void drive_paddle();
+
   double dt_ = 0.0;
   Vec2 box_lo_, box_hi_;
+  WendlandC2<2> gauge_kernel_{1.0};
+  long paddle_line_ = -1;
+  double paddle_x0_ = 0.0;  // scene position of the paddle, m
+  TargetWave target_;
+  double wave_K_ = 0.0, wave_A_ = 0.0;
   long lost_since_check_ = 0;
 };
 

@@ -8,10 +8,20 @@
 
 namespace reefsph {
 
+/// The wave paddle (eq. 14): displacement from its scene position, velocity,
+/// and the two elevations its law used at the last step.
+struct PaddleState {
+  double x = 0.0;      // m
+  double v = 0.0;      // m/s
+  double eta_d = 0.0;  // target elevation, m
+  double eta_0 = 0.0;  // simulated elevation in front of the paddle, m
+};
+
 struct SimState {
   ParticleSet<2> particles;  // includes the schemes' half-step columns
   double time = 0.0;         // s
   long step = 0;
+  PaddleState paddle;
 };
 
 }  // namespace reefsph

@@ -25,10 +25,34 @@ Walls::Walls(std::vector<Polyline> lines, WallLayer layer) : lines_(std::move(li
       const Vec2 t = e / len;
       segs.push_back({a, t, Vec2(-t.y(), t.x()), len});
     }
+    LineRange range{segments_.size(), 0, convex_.size(), 0};
     for (std::size_t i = 0; i + 1 < segs.size(); ++i)
       if (cross(segs[i].t, segs[i + 1].t) < 0.0) convex_.push_back({pl.points[i + 1], segs[i].t, segs[i + 1].t});
     segments_.insert(segments_.end(), segs.begin(), segs.end());
+    range.seg_end = segments_.size();
+    range.vtx_end = convex_.size();
+    ranges_.push_back(range);
   }
+  segments0_ = segments_;
+  convex0_ = convex_;
+}
+
+long Walls::find(const std::string& name) const {
+  for (std::size_t i = 0; i < lines_.size(); ++i)
+    if (lines_[i].name == name) return static_cast<long>(i);
+  return -1;
+}
+
+void Walls::make_moving(std::size_t index) {
+  ranges_.at(index).moving = true;
+  any_moving_ = true;
+}
+
+void Walls::move(std::size_t index, const Vec2& offset) {
+  LineRange& r = ranges_.at(index);
+  r.offset = offset;
+  for (std::size_t i = r.seg_begin; i < r.seg_end; ++i) segments_[i].a = segments0_[i].a + offset;
+  for (std::size_t i = r.vtx_begin; i < r.vtx_end; ++i) convex_[i].p = convex0_[i].p + offset;
 }
 
 void Walls::add_vertex(const Vertex& v, const Vec2& x, Contact& c) const {
@@ -72,7 +96,17 @@ Walls::Contact Walls::contact(const Vec2& x, std::size_t cell) const {
   const double d = layer_.d, k = layer_.stiffness();
   for (auto i = seg_start_[cell]; i < seg_start_[cell + 1]; ++i) segment_contact(segments_[seg_list_[i]], x, d, k, c);
   for (auto i = vtx_start_[cell]; i < vtx_start_[cell + 1]; ++i) add_vertex(convex_[vtx_list_[i]], x, c);
+  if (any_moving_) add_moving(x, c);
   return c;
+}
+
+void Walls::add_moving(const Vec2& x, Contact& c) const {
+  const double d = layer_.d, k = layer_.stiffness();
+  for (const auto& r : ranges_) {
+    if (!r.moving) continue;
+    for (std::size_t i = r.seg_begin; i < r.seg_end; ++i) segment_contact(segments_[i], x, d, k, c);
+    for (std::size_t i = r.vtx_begin; i < r.vtx_end; ++i) add_vertex(convex_[i], x, c);
+  }
 }
 
 void Walls::bind(const CellList<2>& cells) {
@@ -90,12 +124,16 @@ void Walls::bind(const CellList<2>& cells) {
     for (int iy = c0[1]; iy <= c1[1]; ++iy)
       for (int ix = c0[0]; ix <= c1[0]; ++ix) out[cells.rank_of({ix, iy})].push_back(idx);
   };
-  for (std::uint32_t i = 0; i < segments_.size(); ++i) {
-    const auto& s = segments_[i];
-    const Vec2 b = s.a + s.len * s.t;
-    mark(s.a.cwiseMin(b), s.a.cwiseMax(b), i, segs);
+  for (const auto& r : ranges_) {
+    if (r.moving) continue;
+    for (auto i = r.seg_begin; i < r.seg_end; ++i) {
+      const auto& s = segments_[i];
+      const Vec2 b = s.a + s.len * s.t;
+      mark(s.a.cwiseMin(b), s.a.cwiseMax(b), static_cast<std::uint32_t>(i), segs);
+    }
+    for (auto i = r.vtx_begin; i < r.vtx_end; ++i)
+      mark(convex_[i].p, convex_[i].p, static_cast<std::uint32_t>(i), vtxs);
   }
-  for (std::uint32_t i = 0; i < convex_.size(); ++i) mark(convex_[i].p, convex_[i].p, i, vtxs);
   auto flatten = [nc](const std::vector<std::vector<std::uint32_t>>& lists, std::vector<std::uint32_t>& start,
                       std::vector<std::uint32_t>& flat) {
     start.assign(nc + 1, 0);

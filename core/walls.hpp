@@ -53,7 +53,16 @@ class Walls {
   Contact contact_all(const Vec2& x) const;
 
   /// Build per-cell lists of the features that can reach into each cell.
+  /// Moving lines are left out of the lists and tested for every particle.
   void bind(const CellList<2>& cells);
+
+  /// Mark line `index` as moving (a wave paddle); its points are then
+  /// displaced by the offset given to move().
+  void make_moving(std::size_t index);
+  /// Rigid displacement of a moving line from its scene position.
+  void move(std::size_t index, const Vec2& offset);
+  /// Index of the line with this name, or -1.
+  long find(const std::string& name) const;
 
   /// Smallest distance from x to any wall segment, m.
   double distance(const Vec2& x) const;
@@ -72,12 +81,24 @@ class Walls {
   struct Vertex {
     Vec2 p, t_in, t_out;  // vertex, directions of the segments before and after
   };
+  /// The segments and convex vertices of one line, [begin, end) in the
+  /// arrays below.
+  struct LineRange {
+    std::size_t seg_begin, seg_end, vtx_begin, vtx_end;
+    bool moving = false;
+    Vec2 offset = Vec2::Zero();
+  };
+  void add_moving(const Vec2& x, Contact& c) const;
   void add_vertex(const Vertex& v, const Vec2& x, Contact& c) const;
 
   std::vector<Polyline> lines_;
   WallLayer layer_;
   std::vector<Segment> segments_;
   std::vector<Vertex> convex_;  // vertices convex as seen from the water
+  std::vector<Segment> segments0_;  // scene positions, for moving lines
+  std::vector<Vertex> convex0_;
+  std::vector<LineRange> ranges_;
+  bool any_moving_ = false;
   // Per cell (by Morton rank): features within reach, CSR.
   std::vector<std::uint32_t> seg_start_, seg_list_, vtx_start_, vtx_list_;
 };

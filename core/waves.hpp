@@ -1,0 +1,44 @@
+/// \file waves.hpp
+/// Linear wave theory for the wave maker (eqs. 14-16) and wave-record
+/// analysis: dispersion relation, piston transfer function, the target
+/// elevation with its ramp, and zero up-crossing wave heights.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace reefsph {
+
+/// Eq. (16): the wave number K with omega^2 / g = K tanh(K depth), by Newton
+/// iteration from Eckart's approximation. Throws std::invalid_argument on
+/// non-positive input.
+double wave_number(double omega, double depth, double g);
+
+/// Eq. (15): A = 2 sinh^2(K d) / (K d + sinh(K d) cosh(K d)), the piston
+/// wave maker's ratio of wave height to stroke.
+double piston_transfer(double K, double depth);
+
+/// Target elevation at the paddle, (H/2) sin(omega t), ramped in over the
+/// first `ramp_periods` periods with (1 - cos(pi t / (n T)))/2.
+struct TargetWave {
+  double height = 0.0;  // H, m
+  double period = 0.0;  // T, s
+  double ramp_periods = 2.0;
+  double omega() const;
+  double ramp(double t) const;
+  double eta(double t) const;
+};
+
+/// One wave between two zero up-crossings.
+struct Wave {
+  double start = 0.0;   // time of the up-crossing that opens it, s
+  double height = 0.0;  // crest - trough, m
+  double period = 0.0;  // s
+};
+
+/// Zero up-crossing analysis of eta(t) (uniformly or non-uniformly sampled),
+/// about the mean of the samples with t >= t_from; crossing times are
+/// interpolated linearly. Only waves that start at or after t_from count.
+std::vector<Wave> zero_upcrossing(const std::vector<double>& t, const std::vector<double>& eta, double t_from);
+
+}  // namespace reefsph

@@ -1,0 +1,79 @@
+// Linear wave theory for the wave maker (eqs. 15, 16) and the zero
+// up-crossing analysis.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/waves.hpp"
+
+using namespace reefsph;
+
+TEST(Waves, DispersionRelationMatchesTable) {
+  // kh for omega^2 h / g, from deep to shallow water: roots of
+  // kh tanh(kh) = omega^2 h/g computed to 20 digits (mpmath findroot, 30
+  // digits); kh(1) = 1.19967864025773 is the classical constant. Newton is
+  // converged to round-off, so 1e-10 relative is a real check, not slack.
+  const double table[][2] = {{0.01, 0.1001669725590555071}, {0.1, 0.32159590469121039971},
+                             {0.5, 0.77170231920910422398}, {1.0, 1.1996786402577338339},
+                             {2.0, 2.0653381389747047281},  {5.0, 5.0004536081839098664},
+                             {10.0, 10.000000041223069135}};
+  const double g = 9.81, h = 0.35;
+  for (const auto& [y, kh] : table) {
+    const double omega = std::sqrt(y * g / h);
+    EXPECT_NEAR(wave_number(omega, h, g) * h, kh, 1e-10 * kh) << "omega^2 h/g = " << y;
+  }
+  EXPECT_THROW(wave_number(0.0, h, g), std::invalid_argument);
+  EXPECT_THROW(wave_number(1.0, -1.0, g), std::invalid_argument);
+}
+
+TEST(Waves, PistonTransferFunction) {
+  // Eq. (15) at Kd = 1 by hand: 2 sinh^2(1) / (1 + sinh(1) cosh(1))
+  // = 2 * 1.3810978 / (1 + 1.8134302) = 0.98178931 (mpmath: 0.981789307313034).
+  EXPECT_NEAR(piston_transfer(1.0, 1.0), 0.981789307313034, 1e-13);
+  // Shallow water: A -> Kd (the stroke equals H/(kh)); deep water: A -> 2.
+  EXPECT_NEAR(piston_transfer(1e-3, 1.0) / 1e-3, 1.0, 1e-6);
+  EXPECT_NEAR(piston_transfer(20.0, 1.0), 2.0, 1e-12);
+}
+
+TEST(Waves, TargetRampsInSmoothly) {
+  const TargetWave w{0.06, 2.0, 2.0};
+  EXPECT_EQ(w.eta(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(w.ramp(2.0), 0.5);   // half way through the 4 s ramp
+  EXPECT_DOUBLE_EQ(w.ramp(4.0), 1.0);
+  EXPECT_NEAR(w.eta(4.5), 0.03 * std::sin(std::numbers::pi * 4.5), 1e-15);
+}
+
+TEST(Waves, ZeroUpcrossingRecoversHeightAndPeriod) {
+  // A 0.05 m, 1.7 s wave with a second harmonic and an offset, sampled at
+  // 50 Hz, non-integer number of samples per period. Linear interpolation of
+  // the crossings gives periods to ~(dt/T)^2 ~ 1e-4 relative; the crest and
+  // trough are read from samples, so heights are low by at most
+  // 1 - cos(pi dt/T) ~ 2e-3 relative: tolerances 1e-3 s and 3e-3 relative.
+  const double H = 0.05, T = 1.7, dt = 0.02;
+  std::vector<double> t, eta;
+  for (int i = 0; i < 2000; ++i) {
+    t.push_back(i * dt);
+    const double ph = 2 * std::numbers::pi * t.back() / T;
+    eta.push_back(0.01 + 0.5 * H * std::sin(ph) + 0.002 * std::sin(2 * ph + 0.3));
+  }
+  const auto waves = zero_upcrossing(t, eta, 5.0);
+  ASSERT_GE(waves.size(), 18u);
+  for (const auto& w : waves) {
+    EXPECT_GE(w.start, 5.0);
+    EXPECT_NEAR(w.period, T, 1e-3);
+    // Crest to trough of the two-harmonic signal: computed densely below.
+    double hi = -1, lo = 1;
+    for (int k = 0; k < 100000; ++k) {
+      const double ph = 2 * std::numbers::pi * k / 100000.0;
+      const double v = 0.5 * H * std::sin(ph) + 0.002 * std::sin(2 * ph + 0.3);
+      hi = std::max(hi, v);
+      lo = std::min(lo, v);
+    }
+    EXPECT_NEAR(w.height, hi - lo, 3e-3 * (hi - lo));
+  }
+  // Still water (noise below any crossing structure) gives no wave heights
+  // of any size.
+  std::vector<double> flat(t.size(), 0.0);
+  for (const auto& w : zero_upcrossing(t, flat, 0.0)) EXPECT_EQ(w.height, 0.0);
+}
