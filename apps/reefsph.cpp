@@ -67,7 +67,9 @@ int main(int argc, char** argv) {
       Simulation sim(sc, domain, Threading::serial);
       nlohmann::ordered_json j = scene_parameters(sc);
       j["derived"] = derived_values(sim);
-      std::cout << "# " << sc.source << ": valid\n" << as_text(j);
+      std::cout << "# " << sc.source << ": valid\n";
+      for (const auto& w : sim.warnings()) std::cout << "# warning: " << w << "\n";
+      std::cout << as_text(j);
       return kSuccess;
     }
     RunOptions opt;

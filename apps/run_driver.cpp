@@ -192,6 +192,13 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
   run["derived"] = derived_values(sim);
   run["parallel"] = {{"ranks", domain.ranks()}, {"threads", opt.threads}};
   run["outputs"] = {"run.json", "diagnostics.csv", "snapshots.h5", "snapshots.xdmf"};
+  if (!scene.gauges.points.empty()) {
+    run["outputs"].push_back("gauges.csv");
+    run["outputs"].push_back("waves.json");
+  }
+  if (sim.has_wave_maker()) run["outputs"].push_back("paddle.csv");
+  run["warnings"] = sim.warnings();
+  for (const auto& w : sim.warnings()) std::cerr << "reefsph: warning: " << w << "\n";
   run["status"] = "running";
   const auto run_json = opt.out / "run.json";
   write_atomically(run_json, run.dump(2) + "\n");

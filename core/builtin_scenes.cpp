@@ -192,7 +192,7 @@ c0 = 20.0
 g = 9.81
 
 [particles]
-dp = 0.0075             # m: H/dp = 8 for the 0.06 m wave
+dp = 0.007              # m: H/dp = 8.6 for the 0.06 m wave; 50 rows over the depth
 h_over_dp = 1.25
 
 [scheme]

@@ -4,10 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace reefsph {
 
-ParticleSet<2> fill_water(const Scene& scene, const Walls& walls) {
+ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<std::string>* warnings) {
   const double dp = scene.particles.dp;
   const double min_dist = scene.particles.min_wall_distance_over_dp * dp * (1.0 - 1e-9);
   const auto& fl = scene.fluid;
@@ -21,6 +22,13 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls) {
     }
     const long nx = static_cast<long>(std::floor((hi.x() - lo.x()) / dp + 1e-9));
     const long ny = static_cast<long>(std::floor((hi.y() - lo.y()) / dp + 1e-9));
+    const double filled = lo.y() + static_cast<double>(ny) * dp;
+    if (warnings && filled < w.surface - 1e-6 * dp) {
+      std::ostringstream m;
+      m << w.name << ": the lattice fills to y = " << filled << " m, below surface = " << w.surface
+        << " m (the region's height is not a multiple of dp = " << dp << " m); gauges read from still_level";
+      warnings->push_back(m.str());
+    }
     for (long j = 0; j < ny; ++j)
       for (long i = 0; i < nx; ++i) {
         const Vec2 x = lo + dp * Vec2(static_cast<double>(i) + 0.5, static_cast<double>(j) + 0.5);

@@ -15,6 +15,8 @@ namespace reefsph {
 /// Particles of every [[water]] region, ids 0..N-1 in generation order.
 /// Lattice nodes sit at (i + 1/2) dp from the lower-left corner of each
 /// region's bounding box.
-ParticleSet<2> fill_water(const Scene& scene, const Walls& walls);
+/// When a region's lattice does not reach its `surface` (the region's height
+/// is not a multiple of dp) a message is appended to `warnings`.
+ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<std::string>* warnings = nullptr);
 
 }  // namespace reefsph

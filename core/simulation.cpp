@@ -20,7 +20,7 @@ Walls make_walls(const Scene& s) {
 Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
     : scene_(scene), domain_(domain), threading_(threading), walls_(make_walls(scene)), scheme_(make_scheme(scene)) {
   dt_ = scene_.dt();
-  state_.particles = fill_water(scene_, walls_);
+  state_.particles = fill_water(scene_, walls_, &warnings_);
   if (state_.particles.size() == 0)
     throw InputError(scene_.source + ": water: the [[water]] regions hold no lattice point at dp = " +
                      std::to_string(scene_.particles.dp) + " m");

@@ -77,6 +77,8 @@ class Simulation {
   Vec2 box_max() const { return box_hi_; }
   /// Bytes of particle and cell storage (estimate).
   std::size_t memory_bytes() const;
+  /// Things the user should know about the set-up (not errors).
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   Scene scene_;
@@ -97,6 +99,7 @@ class Simulation {
   TargetWave target_;
   double wave_K_ = 0.0, wave_A_ = 0.0;
   long lost_since_check_ = 0;
+  std::vector<std::string> warnings_;
 };
 
 
