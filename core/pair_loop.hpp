@@ -42,9 +42,16 @@ inline void visit_pair(const FieldView<D>& f, int a, int b, const Kernel& k, dou
 /// For every owned particle a (in cell order), accumulate `terms` over all
 /// neighbours b within the kernel support (a itself included), then call
 /// store(a, acc).
-template <int D, class Kernel, class Terms, class Store>
+namespace detail {
+struct NoStart {
+  void operator()(std::size_t) const {}
+};
+}  // namespace detail
+
+/// `start(a)`, when given, is called before particle a's sums begin.
+template <int D, class Kernel, class Terms, class Store, class Start = detail::NoStart>
 void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& kernel, const Terms& terms,
-               Store&& store, Threading threading) {
+               Store&& store, Threading threading, Start&& start = {}) {
   const double s2 = kernel.support() * kernel.support();
   const long nc = static_cast<long>(cells.cells());
 #pragma omp parallel for schedule(dynamic, 64) if (threading == Threading::openmp)
@@ -54,6 +61,7 @@ void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& ke
     if (b0 == e0) continue;
     const auto stencil = cells.stencil(static_cast<std::size_t>(r));
     for (auto a = b0; a < e0; ++a) {
+      start(static_cast<std::size_t>(a));
       Accumulator<D> acc;
       for (const auto nb : stencil) {
         if (nb < 0) continue;

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/kernels.hpp"
+#include "core/neighbour_list.hpp"
 #include "core/pair_terms.hpp"
 
 namespace reefsph {
@@ -97,15 +98,23 @@ struct ForceStore {
   }
 };
 
-/// Continuity (9), with density diffusion when the scene asks for it.
+/// Continuity (9), with density diffusion when the scene asks for it;
+/// replayed from `list` when it holds this step's pairs.
 template <class Kernel, class Store>
-void continuity_pass(StepContext& ctx, const Kernel& k, Store&& store) {
+void continuity_pass(StepContext& ctx, const Kernel& k, Store&& store, const NeighbourList<D>* list) {
   const auto& sp = ctx.scene.scheme;
+  auto go = [&](const auto& terms) {
+    if (list && list->valid())
+      list_pair_loop<D>(*list, ctx.state.particles.owned(), field_view(ctx.state.particles), terms, store,
+                        ctx.threading);
+    else
+      run_pass(ctx, k, terms, store);
+  };
   if (sp.density_diffusion == "fourtakas") {
     const DensityDiffusion<D> dd{sp.diffusion_delta, k.h, ctx.scene.fluid.c0, ctx.scene.fluid.rho0, ctx.gravity};
-    run_pass(ctx, k, TermList<D, Continuity<D>, DensityDiffusion<D>>{{Continuity<D>{}, dd}}, store);
+    go(TermList<D, Continuity<D>, DensityDiffusion<D>>{{Continuity<D>{}, dd}});
   } else {
-    run_pass(ctx, k, TermList<D, Continuity<D>>{}, store);
+    go(TermList<D, Continuity<D>>{});
   }
 }
 
@@ -119,16 +128,24 @@ class ImprovedScheme final : public Scheme {
   explicit ImprovedScheme(const Scene& s)
       : kernel_{s.h()},
         momentum_{{PressureEnergyConsistent<D>{},
-                   ArtificialViscosity<D>{s.scheme.beta_av, s.h(), s.scheme.eta2_over_h2 * s.h() * s.h()}}} {}
+                   ArtificialViscosity<D>{s.scheme.beta_av, s.h(), s.scheme.eta2_over_h2 * s.h() * s.h()}}} {
+    list_.reserve(0, 28);
+  }
   const char* name() const override { return "improved"; }
 
   void step(StepContext& ctx) override {
     PS& ps = ctx.state.particles;
     const double dt = ctx.dt;
     if (shepard_due(ctx)) shepard(ctx, kernel_);
-    // (1)-(2)
+    // (1)-(2); the force pass records its pairs for the continuity pass.
     ForceStore force(ctx);
-    run_pass(ctx, kernel_, momentum_, force);
+    const bool use_list = !ctx.reference_loop;
+    if (use_list) {
+      list_.prepare(ps.owned());
+      pair_loop_recording<D>(ctx.cells, field_view(ps), kernel_, momentum_, force, ctx.threading, list_);
+    } else {
+      run_pass(ctx, kernel_, momentum_, force);
+    }
     auto vx = ps.v(0), vy = ps.v(1), ax = ps.acc(0), ay = ps.acc(1);
     for_owned(ctx, [&](std::size_t i) {
       vx[i] += dt * ax[i];
@@ -138,7 +155,9 @@ class ImprovedScheme final : public Scheme {
     ctx.domain.refresh_halo(ps, vcols);
     // (3)-(4)
     auto rho = ps.rho(), drho = ps.drho();
-    continuity_pass(ctx, kernel_, [&](std::size_t a, const Accumulator<D>& acc) { drho[a] = acc.drho; });
+    continuity_pass(
+        ctx, kernel_, [&](std::size_t a, const Accumulator<D>& acc) { drho[a] = acc.drho; },
+        use_list ? &list_ : nullptr);
     for_owned(ctx, [&](std::size_t i) { rho[i] += dt * drho[i]; });
     equation_of_state(ctx);
     // (5)
@@ -152,6 +171,9 @@ class ImprovedScheme final : public Scheme {
  private:
   WendlandC2<D> kernel_;
   TermList<D, PressureEnergyConsistent<D>, ArtificialViscosity<D>> momentum_;
+  // Pairs of the force pass; 28 slots per particle hold the ~20 neighbours of
+  // water at rest with room for compression, and grow if a step needs more.
+  NeighbourList<D> list_;
 };
 
 /// The baseline: cubic spline, eq. (7) with Cleary's viscosity (8), and a

@@ -8,6 +8,7 @@
 
 #include "core/cell_list.hpp"
 #include "core/kernels.hpp"
+#include "core/neighbour_list.hpp"
 #include "core/pair_loop.hpp"
 
 using namespace reefsph;
@@ -218,4 +219,33 @@ TEST(PairTerms, FastLoopEqualsReferenceLoop) {
   const Result serial = run(ps, &cl, k, all, Threading::serial);
   EXPECT_EQ(serial.ax, fast.ax);
   EXPECT_EQ(serial.drho, fast.drho);
+}
+
+TEST(PairTerms, NeighbourListReplayEqualsCellLoopBitwise) {
+  // The continuity pass replays the force pass's pairs in the cell-loop
+  // order with the same F: every sum is the same sequence of the same
+  // floating-point operations, so the results are equal to the bit.
+  ParticleSet<2> ps = cloud(13);
+  CellList<2> cl = cells_for(ps);
+  const WendlandC2<2> k{kH};
+  NeighbourList<2> list;
+  list.reserve(0, 4);  // too few slots: the first recording overflows
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    list.prepare(ps.size());
+    Result force;
+    force.ax.assign(ps.size(), 0);
+    pair_loop_recording<2>(cl, field_view(ps), k, kImproved,
+                           [&](std::size_t a, const Accumulator<2>& acc) { force.ax[a] = acc.a[0]; },
+                           Threading::openmp, list);
+    if (attempt == 0) {
+      EXPECT_FALSE(list.valid()) << "4 slots cannot hold ~20 neighbours";
+      continue;
+    }
+    ASSERT_TRUE(list.valid()) << "prepare() must grow the list after an overflow";
+    EXPECT_EQ(force.ax, run(ps, &cl, k, kImproved, Threading::serial).ax) << "recording changed the force sums";
+    std::vector<double> replay(ps.size());
+    list_pair_loop<2>(list, ps.size(), field_view(ps), TermList<2, Continuity<2>>{},
+                      [&](std::size_t a, const Accumulator<2>& acc) { replay[a] = acc.drho; }, Threading::openmp);
+    EXPECT_EQ(replay, run(ps, &cl, k, TermList<2, Continuity<2>>{}, Threading::serial).drho);
+  }
 }

@@ -1,0 +1,130 @@
+/// \file neighbour_list.hpp
+/// Per-step neighbour lists: the pairs within the kernel support found by one
+/// cell-list pass, with F = (dW/dr)/r cached, replayed by later passes that
+/// see the same positions (the continuity pass of symplectic Euler). A replay
+/// visits the pairs in exactly the order of the cell-list loop, so its sums
+/// are bitwise equal to that loop's.
+///
+/// Storage is a fixed number of slots per particle (no allocation during a
+/// pass). A particle with more neighbours than slots marks the list as
+/// overflowed: that step falls back to the cell-list loop, and grow() gives
+/// the list more slots before the next step.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "core/pair_loop.hpp"
+
+namespace reefsph {
+
+template <int D>
+class NeighbourList {
+ public:
+  /// Room for n owned particles with `slots` neighbours each.
+  void reserve(std::size_t n, int slots) {
+    slots_ = slots;
+    n_ = n;
+    count_.assign(n, 0);
+    index_.assign(n * static_cast<std::size_t>(slots), 0);
+    F_.assign(n * static_cast<std::size_t>(slots), 0.0);
+  }
+  /// Called before a recording pass: resize for n owned particles (no
+  /// allocation when n fits) and give more slots if the last pass overflowed.
+  void prepare(std::size_t n) {
+    int want = slots_;
+    if (max_count_ > slots_) want = max_count_ + max_count_ / 4 + 1;
+    if (n > n_ || want != slots_) reserve(std::max(n, n_), want);
+    n_used_ = n;
+    max_count_ = 0;
+    valid_ = false;
+  }
+  /// The recording pass calls this for every pair within the support.
+  void record(std::size_t a, std::uint32_t b, double F) {
+    const int c = count_[a]++;
+    if (c < slots_) {
+      index_[a * static_cast<std::size_t>(slots_) + static_cast<std::size_t>(c)] = b;
+      F_[a * static_cast<std::size_t>(slots_) + static_cast<std::size_t>(c)] = F;
+    }
+  }
+  void begin_particle(std::size_t a) { count_[a] = 0; }
+  /// After the recording pass: valid if no particle overflowed.
+  void finish() {
+    int m = 0;
+    for (std::size_t a = 0; a < n_used_; ++a) m = std::max(m, count_[a]);
+    max_count_ = m;
+    valid_ = m <= slots_;
+  }
+  bool valid() const { return valid_; }
+  int slots() const { return slots_; }
+  int max_count() const { return max_count_; }
+  int count(std::size_t a) const { return count_[a]; }
+  const std::uint32_t* index(std::size_t a) const { return index_.data() + a * static_cast<std::size_t>(slots_); }
+  const double* F(std::size_t a) const { return F_.data() + a * static_cast<std::size_t>(slots_); }
+
+ private:
+  int slots_ = 0;
+  std::size_t n_ = 0, n_used_ = 0;
+  int max_count_ = 0;
+  bool valid_ = false;
+  std::vector<int> count_;
+  std::vector<std::uint32_t> index_;
+  std::vector<double> F_;
+};
+
+namespace detail {
+/// Wraps a term list so that every pair it sees is also recorded.
+template <int D, class Terms>
+struct Recording {
+  static constexpr bool needs_W = Terms::needs_W;
+  const Terms& inner;
+  NeighbourList<D>& list;
+  void operator()(const FieldView<D>& fv, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
+    list.record(static_cast<std::size_t>(a), static_cast<std::uint32_t>(b), g.F);
+    inner(fv, a, b, g, acc);
+  }
+};
+}  // namespace detail
+
+/// pair_loop that also records every pair within the support into `list`.
+template <int D, class Kernel, class Terms, class Store>
+void pair_loop_recording(const CellList<D>& cells, const FieldView<D>& f, const Kernel& kernel, const Terms& terms,
+                         Store&& store, Threading threading, NeighbourList<D>& list) {
+  const detail::Recording<D, Terms> rec{terms, list};
+  pair_loop<D>(
+      cells, f, kernel, rec,
+      [&](std::size_t a, const Accumulator<D>& acc) { store(a, acc); }, threading,
+      [&](std::size_t a) { list.begin_particle(a); });
+  list.finish();
+}
+
+/// Replay a valid list with terms that need only dx, r^2 and F.
+template <int D, class Terms, class Store>
+void list_pair_loop(const NeighbourList<D>& list, std::size_t n_owned, const FieldView<D>& f, const Terms& terms,
+                    Store&& store, Threading threading) {
+  static_assert(!Terms::needs_W, "a neighbour list caches F, not W");
+  const long n = static_cast<long>(n_owned);
+#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
+  for (long ai = 0; ai < n; ++ai) {
+    const auto a = static_cast<std::size_t>(ai);
+    Accumulator<D> acc;
+    const int c = list.count(a);
+    const std::uint32_t* idx = list.index(a);
+    const double* F = list.F(a);
+    for (int k = 0; k < c; ++k) {
+      const auto b = idx[k];
+      PairGeom<D> g;
+      g.r2 = 0.0;
+      for (int d = 0; d < D; ++d) {
+        g.dx[d] = f.x[d][a] - f.x[d][b];
+        g.r2 += g.dx[d] * g.dx[d];
+      }
+      g.F = F[k];
+      terms(f, static_cast<int>(a), static_cast<int>(b), g, acc);
+    }
+    store(a, acc);
+  }
+}
+
+}  // namespace reefsph

@@ -1,0 +1,55 @@
+// Whole time steps: the production loops (cell lists, neighbour-list replay,
+// OpenMP) against the plain all-pairs reference loop, for both schemes.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "sim_support.hpp"
+
+using namespace reefsph;
+using namespace reefsph::testing;
+
+namespace {
+
+std::map<std::uint64_t, std::array<double, 5>> run_steps(const std::string& scheme, const std::string& loop,
+                                                          Threading th, int steps) {
+  // A coarse dam break (a/dp = 10, 200 particles) through the first 300
+  // steps of its collapse, with Shepard smoothing every 20 steps.
+  const Scene sc = builtin("dam-break", {"particles.dp=0.0146", "scheme.name=" + scheme, "run.loop=" + loop,
+                                         "scheme.shepard_interval=20"});
+  SerialDomain dom;
+  Simulation sim(sc, dom, th);
+  for (int s = 0; s < steps; ++s) sim.step();
+  std::map<std::uint64_t, std::array<double, 5>> out;
+  const auto& ps = sim.state().particles;
+  for (std::size_t i = 0; i < ps.owned(); ++i)
+    out[ps.id()[i]] = {ps.x(0)[i], ps.x(1)[i], ps.v(0)[i], ps.v(1)[i], ps.rho()[i]};
+  return out;
+}
+
+void compare(const std::string& scheme) {
+  const auto fast = run_steps(scheme, "cells", Threading::openmp, 300);
+  const auto ref = run_steps(scheme, "reference", Threading::serial, 300);
+  ASSERT_EQ(fast.size(), ref.size());
+  // The two loops add the same pair terms in different orders, so they
+  // differ by rounding (1e-16 relative per step); 300 steps of a collapsing
+  // column amplify that to ~1e-13 at most. 1e-10 of the field's scale
+  // (1 m, 1 m/s, 1000 kg/m^3) separates rounding from any real difference.
+  const double scale[5] = {1.0, 1.0, 1.0, 1.0, 1000.0};
+  for (const auto& [id, f] : fast) {
+    const auto& r = ref.at(id);
+    for (int c = 0; c < 5; ++c) ASSERT_NEAR(f[c], r[c], 1e-10 * scale[c]) << scheme << " id " << id << " field " << c;
+  }
+}
+
+}  // namespace
+
+TEST(Simulation, ImprovedFastLoopsEqualReference) { compare("improved"); }
+TEST(Simulation, ConventionalFastLoopsEqualReference) { compare("conventional"); }
+
+TEST(Simulation, ThreadCountDoesNotChangeResults) {
+  // Every particle sums its neighbours in (cell, id) order whatever the
+  // thread count: results are bitwise equal.
+  EXPECT_EQ(run_steps("improved", "cells", Threading::serial, 200),
+            run_steps("improved", "cells", Threading::openmp, 200));
+}
