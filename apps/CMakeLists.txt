@@ -17,3 +17,4 @@ target_link_libraries(reefsph_app PUBLIC reefsph::core reefsph::parallel nlohman
 
 add_executable(reefsph reefsph.cpp)
 target_link_libraries(reefsph PRIVATE reefsph_app CLI11::CLI11 reefsph_warnings)
+target_compile_definitions(reefsph PRIVATE REEFSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

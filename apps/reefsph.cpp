@@ -3,6 +3,8 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "apps/run_driver.hpp"
@@ -10,6 +12,32 @@
 #include "core/simulation.hpp"
 
 using namespace reefsph;
+
+namespace {
+
+/// Run apps/plot_tank.py on the run, overlaying the other scheme's run of the
+/// same case when its folder exists beside this one.
+int make_tank_figures(const std::filesystem::path& out, const std::string& case_name, const std::string& scheme) {
+  const std::filesystem::path script = std::filesystem::path(REEFSPH_SOURCE_DIR) / "apps" / "plot_tank.py";
+  if (!std::filesystem::exists(script)) {
+    std::cerr << "reefsph: error: " << script.string() << " not found: no figures\n";
+    return kOtherError;
+  }
+  const std::string other = scheme == "improved" ? "conventional" : "improved";
+  const auto sibling = out.parent_path() / ("reef-tank-" + case_name + "-" + other);
+  std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + out.string() + "'";
+  if (std::filesystem::exists(sibling / "waves.json")) cmd += " '" + sibling.string() + "'";
+  std::cerr << "reefsph: figures:\n";
+  std::cout.flush();
+  const int status = std::system(cmd.c_str());
+  if (status != 0) {
+    std::cerr << "reefsph: error: the figure script failed: " << cmd << "\n";
+    return kOtherError;
+  }
+  return kSuccess;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"reefsph: weakly compressible SPH for free-surface water waves (2D)"};
@@ -38,6 +66,21 @@ int main(int argc, char** argv) {
   check->add_option("SCENE", scene, "scene file or built-in scene name")->required();
   check->add_option("--set", sets, "override a scene key (KEY=VALUE)")->take_all();
 
+  std::string tank_case = "A4", tank_scheme = "improved";
+  double tank_dp = 0.0, tank_duration = 0.0;
+  auto* tank = app.add_subcommand("tank", "Run the reef tank (built-in scene reef-tank) and make its figures");
+  tank->add_option("--case", tank_case, "wave case of Table 1")->check(CLI::IsMember({"A1", "A2", "A3", "A4"}));
+  tank->add_option("--dp", tank_dp, "particle spacing, m (default: the scene's 0.01; the paper's 0.0025)")
+      ->check(CLI::PositiveNumber);
+  tank->add_option("--duration", tank_duration, "simulated time, s (default: the scene's)")
+      ->check(CLI::PositiveNumber);
+  tank->add_option("--scheme", tank_scheme, "improved or conventional")
+      ->check(CLI::IsMember({"improved", "conventional"}));
+  tank->add_option("--out", out, "output folder (default results/reef-tank-<case>-<scheme>)");
+  tank->add_option("--set", sets, "further scene overrides (KEY=VALUE)")->take_all();
+  tank->add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  tank->add_flag("--quiet", quiet, "no progress line");
+
   app.add_subcommand("scenes", "List the built-in scenes");
   auto* show = app.add_subcommand("show-scene", "Print a built-in scene as TOML");
   show->add_option("NAME", scene, "built-in scene name")->required();
@@ -59,6 +102,15 @@ int main(int argc, char** argv) {
       if (!b) throw InputError(scene + ": no such built-in scene (see `reefsph scenes`)");
       std::cout << b->toml;
       return kSuccess;
+    }
+    const bool is_tank = app.got_subcommand("tank");
+    if (is_tank) {
+      // Exactly `reefsph run reef-tank --set ...`, then the figures.
+      scene = "reef-tank";
+      sets.insert(sets.begin(), {"wave.case=" + tank_case, "scheme.name=" + tank_scheme});
+      if (tank_dp > 0.0) sets.push_back("particles.dp=" + std::to_string(tank_dp));
+      if (tank_duration > 0.0) sets.push_back("time.end=" + std::to_string(tank_duration));
+      if (out.empty()) out = "results/reef-tank-" + tank_case + "-" + tank_scheme;
     }
     Config cfg = open_scene(scene, sets);
     const Scene sc = read_scene(cfg);
@@ -82,7 +134,8 @@ int main(int argc, char** argv) {
       std::cerr << "reefsph: " << sc.name << " (" << sc.scheme.name << ") -> " << opt.out.string() << "\n";
     const int rc = run_scene(sc, opt);
     if (rc == kSuccess && !quiet) std::cerr << "reefsph: results in " << opt.out.string() << "\n";
-    return rc;
+    if (rc != kSuccess || !is_tank) return rc;
+    return make_tank_figures(opt.out, tank_case, tank_scheme);
   } catch (const InputError& e) {
     std::cerr << "reefsph: error: " << e.what() << "\n";
     return kBadInput;

@@ -151,6 +151,9 @@ drift_periods = 10.0
 
 [gauges]
 interval = 0.02         # s
+array_spacing = 0.1     # m: gauges "x=0.100" ... for the wave height profile H(x)
+array_from = 0.1
+array_to = 8.5
 [[gauges.point]]
 name = "W1"
 x = 0.0
@@ -222,6 +225,9 @@ paddle = "paddle"
 
 [gauges]
 interval = 0.02
+array_spacing = 0.1
+array_from = 0.1
+array_to = 4.9
 [[gauges.point]]
 name = "W1"
 x = 0.0

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 namespace reefsph {
@@ -143,6 +144,25 @@ GaugeParams GaugeParams::read(Section s, double default_interval, double default
     for (const auto& q : p.points)
       if (q.first == name) t.fail("name", "two gauges have the same name");
     p.points.emplace_back(name, t.real("x", std::nullopt));
+  }
+  // An evenly spaced array of gauges named "x=<position>", for wave height
+  // profiles H(x).
+  const double spacing = s.real("array_spacing", 0.0, Range::non_negative());
+  if (spacing > 0.0) {
+    const double from = s.real("array_from", std::nullopt);
+    const double to = s.real("array_to", std::nullopt);
+    if (to <= from) s.fail("array_to", "must exceed gauges.array_from");
+    const long n = static_cast<long>(std::floor((to - from) / spacing + 1e-9));
+    if (n > 10000) s.fail("array_spacing", "gives more than 10000 gauges");
+    for (long i = 0; i <= n; ++i) {
+      const double x = from + static_cast<double>(i) * spacing;
+      char name[32];
+      std::snprintf(name, sizeof name, "x=%.3f", x);
+      p.points.emplace_back(name, x);
+    }
+  } else {
+    s.real("array_from", 0.0);
+    s.real("array_to", 0.0);
   }
   return p;
 }
