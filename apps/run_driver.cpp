@@ -165,6 +165,28 @@ class WaveRecorder {
         if (mean_h.count(name)) g["ratio_to_W2"] = mean_h[name] / mean_h["W2"];
     }
     j["gauges"] = gauges;
+    const auto& pair = sc_.gauges.reflection_pair;
+    if (w.enabled && pair.size() == 2 && !times_.empty()) {
+      std::size_t i1 = 0, i2 = 0;
+      for (std::size_t i = 0; i < sc_.gauges.points.size(); ++i) {
+        if (sc_.gauges.points[i].first == pair[0]) i1 = i;
+        if (sc_.gauges.points[i].first == pair[1]) i2 = i;
+      }
+      const double x1 = sc_.gauges.points[i1].second, x2 = sc_.gauges.points[i2].second;
+      const double from = ramp_end + std::max(std::abs(x1), std::abs(x2)) / cg;
+      nlohmann::ordered_json refl = {{"gauges", pair}};
+      try {
+        const Reflection rf = two_gauge_reflection(times_, records_[i1], records_[i2], x1, x2,
+                                                   sim.target().omega(), sim.wave_number(), from, times_.back());
+        refl["window"] = {rf.t_from, rf.t_to};
+        refl["incident_height"] = rf.incident_height;
+        refl["reflected_height"] = rf.reflected_height;
+        refl["coefficient"] = rf.coefficient;
+      } catch (const std::invalid_argument&) {
+        refl["note"] = "run too short: less than one period after the ramp reached both gauges";
+      }
+      j["reflection"] = refl;
+    }
     return j;
   }
 

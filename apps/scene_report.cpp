@@ -57,7 +57,10 @@ nlohmann::ordered_json scene_parameters(const Scene& s) {
                  {"absorbing", s.wave.absorbing}};
   auto gauges = nlohmann::ordered_json::array();
   for (const auto& [name, x] : s.gauges.points) gauges.push_back({{"name", name}, {"x", x}});
-  j["gauges"] = {{"interval", s.gauges.interval}, {"still_level", s.gauges.still_level}, {"point", gauges}};
+  j["gauges"] = {{"interval", s.gauges.interval},
+                 {"still_level", s.gauges.still_level},
+                 {"reflection_pair", s.gauges.reflection_pair},
+                 {"point", gauges}};
   j["run"] = {{"loop", s.run.loop}};
   return j;
 }

@@ -154,6 +154,7 @@ interval = 0.02         # s
 array_spacing = 0.1     # m: gauges "x=0.100" ... for the wave height profile H(x)
 array_from = 0.1
 array_to = 8.5
+reflection_pair = ["W2", "W3"]  # before the reef: incident and reflected waves
 [[gauges.point]]
 name = "W1"
 x = 0.0
@@ -228,6 +229,7 @@ interval = 0.02
 array_spacing = 0.1
 array_from = 0.1
 array_to = 4.9
+reflection_pair = ["W2", "G2"]   # 1 m apart: K dx = 1.8 rad for case A4
 [[gauges.point]]
 name = "W1"
 x = 0.0

@@ -146,6 +146,20 @@ std::vector<Vec2> Section::points(const std::string& key, std::size_t min_points
   return pts;
 }
 
+std::vector<std::string> Section::strings(const std::string& key) {
+  const toml::node* n = node(key);
+  cfg_.mark_used(full(key));
+  std::vector<std::string> out;
+  if (!n) return out;
+  const auto* a = n->as_array();
+  if (!a) fail(key, "expected a list of strings");
+  for (const auto& e : *a) {
+    if (!e.is_string()) fail(key, "expected a list of strings");
+    out.push_back(e.as_string()->get());
+  }
+  return out;
+}
+
 std::optional<Vec2> Section::point(const std::string& key) {
   const toml::node* n = node(key);
   cfg_.mark_used(full(key));

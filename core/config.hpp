@@ -59,6 +59,8 @@ class Section {
                    const std::vector<std::string>& choices = {});
   /// A list of [x, y] points, required, at least min_points of them.
   std::vector<Vec2> points(const std::string& key, std::size_t min_points);
+  /// A list of strings; empty when absent.
+  std::vector<std::string> strings(const std::string& key);
   /// An [x, y] point; nullopt when absent.
   std::optional<Vec2> point(const std::string& key);
 

@@ -145,6 +145,15 @@ GaugeParams GaugeParams::read(Section s, double default_interval, double default
       if (q.first == name) t.fail("name", "two gauges have the same name");
     p.points.emplace_back(name, t.real("x", std::nullopt));
   }
+  p.reflection_pair = s.strings("reflection_pair");
+  if (!p.reflection_pair.empty()) {
+    if (p.reflection_pair.size() != 2) s.fail("reflection_pair", "give two gauge names");
+    for (const auto& n : p.reflection_pair) {
+      bool found = false;
+      for (const auto& q : p.points) found = found || q.first == n;
+      if (!found) s.fail("reflection_pair", "'" + n + "' is not a [[gauges.point]] name");
+    }
+  }
   // An evenly spaced array of gauges named "x=<position>", for wave height
   // profiles H(x).
   const double spacing = s.real("array_spacing", 0.0, Range::non_negative());

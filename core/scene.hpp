@@ -108,6 +108,7 @@ struct GaugeParams {
   double interval = 0.0;            // s between rows of gauges.csv (and paddle.csv)
   double still_level = 0.0;         // still-water level, m (default: first water region's surface)
   std::vector<std::pair<std::string, double>> points;  // [[gauges.point]] name, x
+  std::vector<std::string> reflection_pair;  // two gauge names for the two-gauge reflection analysis
   static GaugeParams read(Section s, double default_interval, double default_level);
 };
 

@@ -2,6 +2,7 @@
 #include "core/waves.hpp"
 
 #include <algorithm>
+#include <complex>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -71,6 +72,42 @@ std::vector<Wave> zero_upcrossing(const std::vector<double>& t, const std::vecto
     }
   }
   return waves;
+}
+
+Reflection two_gauge_reflection(const std::vector<double>& t, const std::vector<double>& eta1,
+                                const std::vector<double>& eta2, double x1, double x2, double omega, double K,
+                                double t_from, double t_to) {
+  using C = std::complex<double>;
+  Reflection r;
+  const double T = 2.0 * std::numbers::pi / omega;
+  const double periods = std::floor((t_to - t_from) / T);
+  if (periods < 1.0) throw std::invalid_argument("two_gauge_reflection: the window is shorter than one period");
+  r.t_from = t_from;
+  r.t_to = t_from + periods * T;
+  // Z = (2 / duration) int eta exp(-i omega t) dt, trapezoid rule, with
+  // eta = Re(Z exp(i omega t)).
+  C z1 = 0.0, z2 = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const double a = std::max(t[i - 1], r.t_from), b = std::min(t[i], r.t_to);
+    if (b <= a) continue;
+    const double w0 = (a - t[i - 1]) / (t[i] - t[i - 1]), w1 = (b - t[i - 1]) / (t[i] - t[i - 1]);
+    auto lerp = [&](const std::vector<double>& e, double w) { return (1 - w) * e[i - 1] + w * e[i]; };
+    const C ea = std::exp(C(0.0, -omega * a)), eb = std::exp(C(0.0, -omega * b));
+    z1 += 0.5 * (b - a) * (lerp(eta1, w0) * ea + lerp(eta1, w1) * eb);
+    z2 += 0.5 * (b - a) * (lerp(eta2, w0) * ea + lerp(eta2, w1) * eb);
+  }
+  const double dur = r.t_to - r.t_from;
+  z1 *= 2.0 / dur;
+  z2 *= 2.0 / dur;
+  const C e1m = std::exp(C(0.0, -K * x1)), e1p = std::exp(C(0.0, K * x1));
+  const C e2m = std::exp(C(0.0, -K * x2)), e2p = std::exp(C(0.0, K * x2));
+  const C det = e1m * e2p - e1p * e2m;
+  const C aI = (z1 * e2p - z2 * e1p) / det;
+  const C aR = (e1m * z2 - e2m * z1) / det;
+  r.incident_height = 2.0 * std::abs(aI);
+  r.reflected_height = 2.0 * std::abs(aR);
+  r.coefficient = std::abs(aR) / std::abs(aI);
+  return r;
 }
 
 }  // namespace reefsph

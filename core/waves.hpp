@@ -41,4 +41,19 @@ struct Wave {
 /// interpolated linearly. Only waves that start at or after t_from count.
 std::vector<Wave> zero_upcrossing(const std::vector<double>& t, const std::vector<double>& eta, double t_from);
 
+/// Incident and reflected waves from two gauges (Goda & Suzuki 1976) at one
+/// frequency: the complex amplitudes Z_j of the records at omega, over
+/// [t_from, t_to] cut to a whole number of periods, solve
+/// Z_j = a_I exp(-i K x_j) + a_R exp(i K x_j). Singular when K |x2 - x1| is
+/// a multiple of pi: keep the spacing near a quarter wavelength.
+struct Reflection {
+  double incident_height = 0.0;   // 2 |a_I|, m
+  double reflected_height = 0.0;  // 2 |a_R|, m
+  double coefficient = 0.0;       // |a_R| / |a_I|
+  double t_from = 0.0, t_to = 0.0;
+};
+Reflection two_gauge_reflection(const std::vector<double>& t, const std::vector<double>& eta1,
+                                const std::vector<double>& eta2, double x1, double x2, double omega, double K,
+                                double t_from, double t_to);
+
 }  // namespace reefsph

@@ -77,3 +77,32 @@ TEST(Waves, ZeroUpcrossingRecoversHeightAndPeriod) {
   std::vector<double> flat(t.size(), 0.0);
   for (const auto& w : zero_upcrossing(t, flat, 0.0)) EXPECT_EQ(w.height, 0.0);
 }
+
+TEST(Waves, TwoGaugeReflectionSeparatesIncidentAndReflected) {
+  // Incident 0.03 m amplitude, reflected 0.006 m (Kr = 0.2) with a phase, on
+  // two gauges 0.8 m apart, T = 2 s in 0.35 m of water, sampled at 50 Hz.
+  // The projection over whole periods is exact for a pure harmonic up to the
+  // trapezoid rule's O((omega dt)^2 / 12) ~ 1e-4: tolerance 1e-3 relative.
+  const double T = 2.0, omega = 2 * std::numbers::pi / T, K = wave_number(omega, 0.35, 9.81);
+  const double aI = 0.03, aR = 0.006, phase = 0.7, x1 = 1.0, x2 = 1.8;
+  std::vector<double> t, e1, e2;
+  for (int i = 0; i < 1500; ++i) {
+    t.push_back(i * 0.02);
+    auto eta = [&](double x) {
+      return aI * std::cos(omega * t.back() - K * x) + aR * std::cos(omega * t.back() + K * x + phase);
+    };
+    e1.push_back(eta(x1));
+    e2.push_back(eta(x2));
+  }
+  const Reflection r = two_gauge_reflection(t, e1, e2, x1, x2, omega, K, 4.0, 29.0);
+  EXPECT_NEAR(r.incident_height, 2 * aI, 1e-3 * 2 * aI);
+  EXPECT_NEAR(r.reflected_height, 2 * aR, 1e-3 * 2 * aI);
+  EXPECT_NEAR(r.coefficient, 0.2, 2e-3);
+  EXPECT_NEAR(r.t_to - r.t_from, 24.0, 1e-12);  // 12 whole periods of the 25 s offered
+  // A purely progressive wave has no reflection.
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    e1[i] = aI * std::cos(omega * t[i] - K * x1);
+    e2[i] = aI * std::cos(omega * t[i] - K * x2);
+  }
+  EXPECT_LT(two_gauge_reflection(t, e1, e2, x1, x2, omega, K, 4.0, 29.0).coefficient, 1e-3);
+}
