@@ -55,6 +55,8 @@ nlohmann::ordered_json scene_parameters(const Scene& s) {
                  {"drift_periods", s.wave.drift_periods},
                  {"eta0_offset_over_dp", s.wave.eta0_offset_over_dp},
                  {"absorbing", s.wave.absorbing}};
+  if (s.damping.enabled)
+    j["damping"] = {{"x_start", s.damping.x_start}, {"x_end", s.damping.x_end}, {"rate", s.damping.rate}};
   auto gauges = nlohmann::ordered_json::array();
   for (const auto& [name, x] : s.gauges.points) gauges.push_back({{"name", name}, {"x", x}});
   j["gauges"] = {{"interval", s.gauges.interval},

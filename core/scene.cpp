@@ -135,6 +135,17 @@ WaveParams WaveParams::read(Section s) {
   return p;
 }
 
+DampingParams DampingParams::read(Section s) {
+  DampingParams p;
+  if (!s.present()) return p;
+  p.enabled = true;
+  p.x_start = s.real("x_start", std::nullopt);
+  p.x_end = s.real("x_end", std::nullopt);
+  if (p.x_end <= p.x_start) s.fail("x_end", "must exceed damping.x_start");
+  p.rate = s.real("rate", std::nullopt, Range::positive());
+  return p;
+}
+
 GaugeParams GaugeParams::read(Section s, double default_interval, double default_level) {
   GaugeParams p;
   p.interval = s.real("interval", default_interval, Range::positive());
@@ -216,6 +227,7 @@ Scene read_scene(Config& cfg) {
     for (const auto& l : sc.walls.lines) found = found || l.name == sc.wave.paddle;
     if (!found) root.table("wave").fail("paddle", "names no [[walls.line]] of this scene");
   }
+  sc.damping = DampingParams::read(root.table("damping"));
   sc.gauges = GaugeParams::read(root.table("gauges"), sc.time.end / 1000.0, sc.water.front().surface);
   sc.run = RunParams::read(root.table("run"));
   cfg.check_all_used();

@@ -103,6 +103,15 @@ struct WaveParams {
   static WaveParams read(Section s);
 };
 
+/// [damping]: a zone where velocities relax to zero, to absorb waves
+/// (not in the paper). Absent = none.
+struct DampingParams {
+  bool enabled = false;
+  double x_start = 0.0, x_end = 0.0;  // m; the rate grows as ((x - x_start)/(x_end - x_start))^2
+  double rate = 0.0;                  // 1/s at x_end and beyond
+  static DampingParams read(Section s);
+};
+
 /// [gauges]
 struct GaugeParams {
   double interval = 0.0;            // s between rows of gauges.csv (and paddle.csv)
@@ -132,6 +141,7 @@ struct Scene {
   DomainParams domain;
   LimitParams limits;
   WaveParams wave;
+  DampingParams damping;
   GaugeParams gauges;
   RunParams run;
 

@@ -88,6 +88,30 @@ void Simulation::gauge_elevations(std::vector<double>& out) const {
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = elevation_at(scene_.gauges.points[i].second);
 }
 
+void Simulation::damp() {
+  // v <- v / (1 + dt lambda(x)), lambda = rate ((x - x0)/(x1 - x0))^2 capped
+  // at rate: unconditionally stable, and smooth at the zone's start so the
+  // zone itself reflects little. Applied to the integration velocities of
+  // both schemes (v, and the leap-frog half-step velocity).
+  auto& ps = state_.particles;
+  const auto& d = scene_.damping;
+  const double inv_len = 1.0 / (d.x_end - d.x_start);
+  const long n = static_cast<long>(ps.owned());
+  auto x = ps.x(0);
+  auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1);
+#pragma omp parallel for schedule(static) if (threading_ == Threading::openmp)
+  for (long li = 0; li < n; ++li) {
+    const auto i = static_cast<std::size_t>(li);
+    if (x[i] <= d.x_start) continue;
+    const double s = std::min(1.0, (x[i] - d.x_start) * inv_len);
+    const double f = 1.0 / (1.0 + dt_ * d.rate * s * s);
+    vx[i] *= f;
+    vy[i] *= f;
+    hx[i] *= f;
+    hy[i] *= f;
+  }
+}
+
 void Simulation::step() {
   domain_.exchange(state_.particles);
   cells_.build(state_.particles);
@@ -95,6 +119,7 @@ void Simulation::step() {
   StepContext ctx{state_, cells_, walls_, domain_, scene_, threading_, scene_.run.loop == "reference",
                   dt_, Vec2(0.0, -scene_.fluid.g)};
   scheme_->step(ctx);
+  if (scene_.damping.enabled) damp();
   if (paddle_line_ >= 0) state_.paddle.x += dt_ * state_.paddle.v;
   state_.time += dt_;
   ++state_.step;

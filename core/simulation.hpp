@@ -90,6 +90,8 @@ class Simulation {
   std::unique_ptr<Scheme> scheme_;
   /// Eq. (14): set the paddle velocity from eta_D and eta_0 at this step.
   void drive_paddle();
+  /// The [damping] zone.
+  void damp();
 
   double dt_ = 0.0;
   Vec2 box_lo_, box_hi_;

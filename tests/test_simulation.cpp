@@ -53,3 +53,26 @@ TEST(Simulation, ThreadCountDoesNotChangeResults) {
   EXPECT_EQ(run_steps("improved", "cells", Threading::serial, 200),
             run_steps("improved", "cells", Threading::openmp, 200));
 }
+
+TEST(Simulation, DampingZoneActsOnlyInsideIt) {
+  // A zone beyond every particle changes nothing (bitwise); a zone over the
+  // whole column takes kinetic energy out of the collapse. Falling for
+  // t = 400 dt = 0.0146 s, a particle relaxed at lambda = 200/s reaches
+  // g (1 - exp(-lambda t))/lambda = 0.33 of the free speed g t: a third of the
+  // speed, a ninth of the kinetic energy. Bound: a quarter.
+  auto ke_after = [](const std::vector<std::string>& extra) {
+    std::string text = find_builtin("dam-break")->toml;
+    Config c = Config::from_string(text, "dam-break");
+    for (const auto& s : std::vector<std::string>{"particles.dp=0.0146"}) c.set(s);
+    for (const auto& s : extra) c.set(s);
+    const Scene sc = read_scene(c);
+    SerialDomain dom;
+    Simulation sim(sc, dom, Threading::serial);
+    for (int s = 0; s < 400; ++s) sim.step();
+    return sim.diagnostics().kinetic_energy;
+  };
+  const double free = ke_after({});
+  EXPECT_GT(free, 0.0);
+  EXPECT_EQ(ke_after({"damping.x_start=0.5", "damping.x_end=0.6", "damping.rate=50"}), free);
+  EXPECT_LT(ke_after({"damping.x_start=-1.0", "damping.x_end=-0.5", "damping.rate=200"}), 0.25 * free);
+}
