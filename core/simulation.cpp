@@ -136,21 +136,23 @@ void Simulation::check_health() {
   const auto id = ps.id();
   for (std::size_t i = 0; i < ps.owned() && bad == 0; ++i) {
     const double x = ps.x(0)[i], y = ps.x(1)[i], u = ps.v(0)[i], w = ps.v(1)[i], r = ps.rho()[i];
-    why.str("");
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(u) || !std::isfinite(w) || !std::isfinite(r)) {
+    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(u) && std::isfinite(w) && std::isfinite(r);
+    const bool dense = finite && std::abs(r - rho0) / rho0 > scene_.limits.max_density_error;
+    const bool fast = finite && u * u + w * w > vmax * vmax;
+    const bool out = finite && (x < box_lo_.x() || y < box_lo_.y() || x > box_hi_.x() || y > box_hi_.y());
+    if (finite && !dense && !fast && !out) continue;
+    ++bad;
+    // Only the first offender is described.
+    if (!finite)
       why << "particle " << id[i] << " has a non-finite position, velocity or density";
-    } else if (std::abs(r - rho0) / rho0 > scene_.limits.max_density_error) {
+    else if (dense)
       why << "particle " << id[i] << " density " << r << " kg/m^3 is off rho0 by more than limits.max_density_error = "
           << scene_.limits.max_density_error;
-    } else if (std::hypot(u, w) > vmax) {
+    else if (fast)
       why << "particle " << id[i] << " speed " << std::hypot(u, w) << " m/s exceeds limits.max_speed_over_c0 * c0 = "
           << vmax << " m/s";
-    } else if (x < box_lo_.x() || y < box_lo_.y() || x > box_hi_.x() || y > box_hi_.y()) {
+    else
       why << "particle " << id[i] << " left the domain box at (" << x << ", " << y << ")";
-    } else {
-      continue;
-    }
-    ++bad;
   }
   if (bad == 0 && lost_since_check_ > 0)
     why << lost_since_check_ << " particle(s) went more than the layer width through a wall";

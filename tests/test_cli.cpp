@@ -107,3 +107,16 @@ TEST(Cli, ShortRunWritesOutputsAndConservesMass) {
                           "\"wall_seconds\"", "\"particle_steps_per_second\"", "\"threads\": 2", "\"completed\""})
     EXPECT_NE(run_json.find(key), std::string::npos) << key;
 }
+
+TEST(Cli, DetectedInstabilityExitsThreeAndKeepsResults) {
+  // A density bound no real run can meet trips the first check (step 10):
+  // the run stops with code 3, says why, and leaves readable results.
+  const auto dir = temp_dir("unstable");
+  const Result r = run("run dam-break --quiet --threads 1 --set limits.max_density_error=1e-12 --out " + dir.string());
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("limits.max_density_error"), std::string::npos) << r.output;
+  std::ifstream js(dir / "run.json");
+  const std::string run_json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_NE(run_json.find("\"status\": \"unstable\""), std::string::npos) << run_json;
+  EXPECT_TRUE(std::filesystem::exists(dir / "snapshots.xdmf"));
+}
