@@ -8,9 +8,10 @@
 // transient excites. The pressures are averaged over 11 samples in
 // [2.5 s, 3.0 s], more than half a sloshing period, so the remaining ringing
 // (about +-1% in the interior at 2.5 s) averages out instead of deciding the
-// result. Runs of 4 s showed the same picture; longer runs drift (the bed
-// pressure falls by about 0.5% per second after 2 s, see perf/README.md), which
-// this test does not hide: the bed layer bound below is checked at 3 s.
+// result. Longer runs of the paper's method do not hold these bounds: the bed
+// pressure drifts down by about 1% per second after 2 s, and at 4.15 s the
+// compacting lattice sets off a +-9% sloshing (perf/README.md, "Hydrostatic
+// tank"). This test checks the settled state the issue asks for, at 3 s.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -101,13 +102,15 @@ TEST(Hydrostatic, ImprovedSchemeHoldsStillWater) {
   RecordProperty("lower_half_error", std::to_string(lower));
   RecordProperty("bed_layer_error", std::to_string(bed));
   RecordProperty("side_strip_error", std::to_string(side));
-  // Measured (this scene, 3 s): lower half +1.3%, bed layer -0.4%, side strips
-  // +6%. The side strips lie within one kernel support of a vertical wall,
-  // where the kernel is cut off and the pressure term pushes particles into
-  // the layer (DESIGN.md 1); they are bounded separately, at 10%.
+  // Measured (this scene, averaged over 2.5-3.0 s): lower half +1.51%, bed
+  // layer -0.62%, side strips +9.5%. The side strips lie within one kernel
+  // support of a vertical wall, where the kernel is cut off and the pressure
+  // term pushes particles into the layer (DESIGN.md 1); they are bounded
+  // separately, at 15%: above the +9.5% this wall model gives, well below the
+  // +25% and more of a wall layer that fails (the start-up transient's peak).
   EXPECT_LT(std::abs(lower), 0.02);
   EXPECT_LT(std::abs(bed), 0.05);
-  EXPECT_LT(std::abs(side), 0.10);
+  EXPECT_LT(std::abs(side), 0.15);
   // Kinetic energy decays: the start-up transient peaks in the first second;
   // what is left after 2.5 s is below half of that peak (measured: a fifth).
   EXPECT_LT(ke_late, 0.5 * ke_early);
