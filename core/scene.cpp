@@ -130,7 +130,7 @@ WaveParams WaveParams::read(Section s) {
   p.paddle = s.text("paddle", std::nullopt, {});
   p.ramp_periods = s.real("ramp_periods", 2.0, Range::non_negative());
   p.drift_periods = s.real("drift_periods", 10.0, Range::non_negative());
-  p.eta0_offset_over_dp = s.real("eta0_offset_over_dp", 2.0, Range::non_negative());
+  p.eta0_offset_over_dp = s.real("eta0_offset_over_dp", 3.0, Range::non_negative());
   p.absorbing = s.boolean("absorbing", true);
   return p;
 }

@@ -98,7 +98,7 @@ struct WaveParams {
   std::string paddle;               // name of the [[walls.line]] that moves
   double ramp_periods = 2.0;        // target ramped in over this many periods
   double drift_periods = 10.0;      // paddle drift restoring time, in periods; 0 = off
-  double eta0_offset_over_dp = 2.0; // eta_0 is read this far in front of the paddle
+  double eta0_offset_over_dp = 3.0; // eta_0 is read this far in front of the paddle (clear of the kernel cut at its face)
   bool absorbing = true;            // eq. (14) with 2 eta_D - eta_0; false: eta_D alone
   static WaveParams read(Section s);
 };
