@@ -2,14 +2,14 @@
 # Particle-steps per second of the reefsph scene runner, both schemes, 1 and 2
 # threads, on a built-in scene; the median of REPEATS runs of each.
 # Usage: perf/speed.sh [SCENE] [END_TIME] [REPEATS]  (from the project root,
-# after `cmake --build --preset release`). Writes perf/results/speed-<date>.csv.
+# after `cmake --build --preset release`). Writes perf/results/speed-<date>-<commit>.csv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scene=${1:-dam-break}
 end=${2:-0.05}
 repeats=${3:-3}
 bin=build/release/apps/reefsph
-out=perf/results/speed-$(date -u +%Y%m%d).csv
+out=perf/results/speed-$(date -u +%Y%m%d)-$(git describe --always --dirty).csv
 mkdir -p perf/results
 tmp=$(mktemp -d)
 echo "date,commit,machine,scene,scheme,threads,particles,steps,median_wall_s,median_particle_steps_per_s" > "$out"
