@@ -164,6 +164,12 @@ class CellList {
   /// Halo particles of the cell with Morton rank r.
   std::uint32_t halo_begin(std::size_t r) const { return halo_start_[r]; }
   std::uint32_t halo_end(std::size_t r) const { return halo_start_[r + 1]; }
+  /// fn(i) for every particle of cell r, owned then halo.
+  template <class Fn>
+  void for_each_in(std::size_t r, Fn&& fn) const {
+    for (auto i = begin(r); i < end(r); ++i) fn(i);
+    for (auto i = halo_begin(r); i < halo_end(r); ++i) fn(i);
+  }
   /// Morton ranks of the 3^D cells around cell rank r (-1 outside the grid).
   std::span<const std::int32_t> stencil(std::size_t r) const {
     return {stencil_.data() + r * kStencil, static_cast<std::size_t>(kStencil)};

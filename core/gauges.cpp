@@ -6,27 +6,17 @@
 
 namespace reefsph {
 
-namespace {
-template <class Fn>
-void for_each_near(const ParticleSet<2>& ps, const CellList<2>& cells, const Vec2& p, Fn&& fn) {
-  for (const auto nb : cells.stencil(cells.rank_of_point(p))) {
-    if (nb < 0) continue;
-    const auto c = static_cast<std::size_t>(nb);
-    for (auto b = cells.begin(c); b < cells.end(c); ++b) fn(b);
-    for (auto b = cells.halo_begin(c); b < cells.halo_end(c); ++b) fn(b);
-  }
-  (void)ps;
-}
-}  // namespace
-
 double fluid_fraction(const ParticleSet<2>& ps, const CellList<2>& cells, const WendlandC2<2>& k, const Vec2& p) {
   double f = 0.0;
   const double s2 = k.support() * k.support();
-  for_each_near(ps, cells, p, [&](std::uint32_t b) {
-    const double dx = p.x() - ps.x(0)[b], dy = p.y() - ps.x(1)[b];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 < s2) f += ps.m()[b] / ps.rho()[b] * k.W(std::sqrt(r2));
-  });
+  for (const auto nb : cells.stencil(cells.rank_of_point(p))) {
+    if (nb < 0) continue;
+    cells.for_each_in(static_cast<std::size_t>(nb), [&](std::uint32_t b) {
+      const double dx = p.x() - ps.x(0)[b], dy = p.y() - ps.x(1)[b];
+      const double r2 = dx * dx + dy * dy;
+      if (r2 < s2) f += ps.m()[b] / ps.rho()[b] * k.W(std::sqrt(r2));
+    });
+  }
   return f;
 }
 
@@ -38,12 +28,9 @@ double surface_height(const ParticleSet<2>& ps, const CellList<2>& cells, const 
   const int cx = g.coord(0, x);
   for (int iy = 0; iy < g.n[1]; ++iy)
     for (int ix = std::max(0, cx - 1); ix <= std::min(g.n[0] - 1, cx + 1); ++ix) {
-      const auto r = cells.rank_of({ix, iy});
-      auto visit = [&](std::uint32_t b) {
+      cells.for_each_in(cells.rank_of({ix, iy}), [&](std::uint32_t b) {
         if (std::abs(ps.x(0)[b] - x) < s) top = std::max(top, ps.x(1)[b]);
-      };
-      for (auto b = cells.begin(r); b < cells.end(r); ++b) visit(b);
-      for (auto b = cells.halo_begin(r); b < cells.halo_end(r); ++b) visit(b);
+      });
     }
   if (!std::isfinite(top)) return std::numeric_limits<double>::quiet_NaN();
   // Walk down from above the highest particle until the fraction reaches 1/2,
