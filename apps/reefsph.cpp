@@ -72,8 +72,7 @@ int main(int argc, char** argv) {
   tank->add_option("--case", tank_case, "wave case of Table 1")->check(CLI::IsMember({"A1", "A2", "A3", "A4"}));
   tank->add_option("--dp", tank_dp, "particle spacing, m (default: the scene's 0.01; the paper's 0.0025)")
       ->check(CLI::PositiveNumber);
-  tank->add_option("--duration", tank_duration, "simulated time, s (default: the scene's)")
-      ->check(CLI::PositiveNumber);
+  tank->add_option("--duration", tank_duration, "simulated time, s (default: the scene's)")->check(CLI::PositiveNumber);
   tank->add_option("--scheme", tank_scheme, "improved or conventional")
       ->check(CLI::IsMember({"improved", "conventional"}));
   tank->add_option("--out", out, "output folder (default results/reef-tank-<case>-<scheme>)");
@@ -130,8 +129,7 @@ int main(int argc, char** argv) {
     opt.quiet = quiet;
     for (int i = 0; i < argc; ++i) opt.command_line += (i ? " " : "") + std::string(argv[i]);
     omp_set_num_threads(threads);
-    if (!quiet)
-      std::cerr << "reefsph: " << sc.name << " (" << sc.scheme.name << ") -> " << opt.out.string() << "\n";
+    if (!quiet) std::cerr << "reefsph: " << sc.name << " (" << sc.scheme.name << ") -> " << opt.out.string() << "\n";
     const int rc = run_scene(sc, opt);
     if (rc == kSuccess && !quiet) std::cerr << "reefsph: results in " << opt.out.string() << "\n";
     if (rc != kSuccess || !is_tank) return rc;

@@ -50,9 +50,9 @@ class DiagnosticsCsv {
   }
   void write(const Diagnostics& d) {
     char line[512];
-    std::snprintf(line, sizeof line, "%.9g,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.9g,%.9g,%.17g\n", d.time,
-                  d.step, d.mass, d.momentum.x(), d.momentum.y(), d.kinetic_energy, d.potential_energy,
-                  d.internal_energy, d.max_speed, d.max_density_error, d.wall_energy);
+    std::snprintf(line, sizeof line, "%.9g,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.9g,%.9g,%.17g\n", d.time, d.step,
+                  d.mass, d.momentum.x(), d.momentum.y(), d.kinetic_energy, d.potential_energy, d.internal_energy,
+                  d.max_speed, d.max_density_error, d.wall_energy);
     out_ << line;
     out_.flush();
   }
@@ -108,8 +108,7 @@ class WaveRecorder {
     if (paddle_.is_open()) {
       const auto& p = sim.state().paddle;
       char line[160];
-      std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g,%.9g\n", t, sim.paddle_position(), p.v, p.eta_d,
-                    p.eta_0);
+      std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g,%.9g\n", t, sim.paddle_position(), p.v, p.eta_d, p.eta_0);
       paddle_ << line;
       paddle_.flush();
     }
@@ -119,8 +118,12 @@ class WaveRecorder {
     nlohmann::ordered_json j;
     const auto& w = sc_.wave;
     if (w.enabled) {
-      j["target"] = {{"case", w.case_name}, {"height", w.height}, {"period", w.period}, {"depth", w.depth},
-                     {"wave_number", sim.wave_number()}, {"piston_transfer_A", sim.transfer()}};
+      j["target"] = {{"case", w.case_name},
+                     {"height", w.height},
+                     {"period", w.period},
+                     {"depth", w.depth},
+                     {"wave_number", sim.wave_number()},
+                     {"piston_transfer_A", sim.transfer()}};
     }
     // A gauge is read from the end of the ramp plus the time the wave front
     // needs to reach it at the linear group velocity.
@@ -176,8 +179,8 @@ class WaveRecorder {
       const double from = ramp_end + std::max(std::abs(x1), std::abs(x2)) / cg;
       nlohmann::ordered_json refl = {{"gauges", pair}};
       try {
-        const Reflection rf = two_gauge_reflection(times_, records_[i1], records_[i2], x1, x2,
-                                                   sim.target().omega(), sim.wave_number(), from, times_.back());
+        const Reflection rf = two_gauge_reflection(times_, records_[i1], records_[i2], x1, x2, sim.target().omega(),
+                                                   sim.wave_number(), from, times_.back());
         refl["window"] = {rf.t_from, rf.t_to};
         refl["incident_height"] = rf.incident_height;
         refl["reflected_height"] = rf.reflected_height;

@@ -94,8 +94,8 @@ void pass(benchmark::State& state, const Terms& terms) {
   std::vector<double> out(b.ps.size());
   const auto f = field_view(b.ps);
   for (auto _ : state) {
-    pair_loop<2>(b.cells, f, k, terms, [&](std::size_t a, const Accumulator<2>& acc) { out[a] = acc.a[0] + acc.drho; },
-                 th);
+    pair_loop<2>(
+        b.cells, f, k, terms, [&](std::size_t a, const Accumulator<2>& acc) { out[a] = acc.a[0] + acc.drho; }, th);
     benchmark::ClobberMemory();
   }
   state.counters["particles_per_s"] =

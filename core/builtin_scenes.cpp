@@ -9,7 +9,8 @@ namespace reefsph {
 
 namespace {
 
-constexpr const char* kHydrostatic = R"toml(# Still water in a rectangular tank: the test that the wall model holds water.
+constexpr const char* kHydrostatic =
+    R"toml(# Still water in a rectangular tank: the test that the wall model holds water.
 [scene]
 name = "hydrostatic"
 description = "Water at rest, 0.25 m deep in a 0.5 m tank, 40 particles over the depth"
@@ -48,7 +49,8 @@ polygon = [[0.0, 0.0], [0.5, 0.0], [0.5, 0.25], [0.0, 0.25]]
 surface = 0.25
 )toml";
 
-constexpr const char* kDamBreak = R"toml(# Collapse of a water column (Martin & Moyce 1952, n^2 = 2; Koshizuka & Oka 1996).
+constexpr const char* kDamBreak =
+    R"toml(# Collapse of a water column (Martin & Moyce 1952, n^2 = 2; Koshizuka & Oka 1996).
 # a = 0.146 m: the column is a wide and 2a high at the left end of a dry tank 4a long.
 [scene]
 name = "dam-break"
@@ -86,7 +88,6 @@ points = [[0.0, 1.46], [0.0, 0.0], [0.584, 0.0], [0.584, 1.46]]   # walls 10a hi
 name = "column"
 polygon = [[0.0, 0.0], [0.146, 0.0], [0.146, 0.292], [0.0, 0.292]]
 )toml";
-
 
 constexpr const char* kReefTank = R"toml(# The reef tank of Suwa, Nakagawa & Murakami (after Oki, Murakami & Mase 2002).
 # The paper's drawing (its Fig. 2) is not available: this is the reconstruction

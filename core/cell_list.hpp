@@ -29,8 +29,7 @@ std::uint64_t morton_key(const std::array<std::uint32_t, D>& c) {
   std::uint64_t key = 0;
   constexpr int bits = 64 / D;
   for (int b = 0; b < bits; ++b)
-    for (int d = 0; d < D; ++d)
-      key |= static_cast<std::uint64_t>((c[d] >> b) & 1u) << (b * D + d);
+    for (int d = 0; d < D; ++d) key |= static_cast<std::uint64_t>((c[d] >> b) & 1u) << (b * D + d);
   return key;
 }
 
@@ -69,8 +68,7 @@ struct Grid {
     Grid g;
     g.origin = lo;
     g.cell = cell;
-    for (int d = 0; d < D; ++d)
-      g.n[d] = std::max(1, static_cast<int>(std::ceil((hi[d] - lo[d]) / cell)));
+    for (int d = 0; d < D; ++d) g.n[d] = std::max(1, static_cast<int>(std::ceil((hi[d] - lo[d]) / cell)));
     return g;
   }
 };

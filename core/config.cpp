@@ -233,8 +233,7 @@ void Config::set(const std::string& assignment) {
       t->insert(part, toml::table{});
       n = t->get(part);
     }
-    if (!n->is_table())
-      throw InputError("--set " + assignment + ": '" + key.substr(0, dot) + "' is not a table");
+    if (!n->is_table()) throw InputError("--set " + assignment + ": '" + key.substr(0, dot) + "' is not a table");
     t = n->as_table();
     pos = dot + 1;
   }

@@ -6,6 +6,8 @@
 /// the dotted key and the offending value, and is thrown as InputError.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <limits>
 #include <map>
 #include <optional>
@@ -13,8 +15,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "core/vec.hpp"
 
@@ -35,9 +35,7 @@ struct Range {
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
   static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
   static Range between(double a, double b) { return {a, b, false, false}; }
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
   std::string describe() const;
 };
 

@@ -30,8 +30,7 @@ struct WendlandC2 {
   // Derived once, so the pair loops do no division: 1/h, alpha, alpha/h^2.
   double inv_h, a0, a2;
 
-  constexpr explicit WendlandC2(double h_)
-      : h(h_), inv_h(1.0 / h_), a0(norm(h_)), a2(norm(h_) / (h_ * h_)) {}
+  constexpr explicit WendlandC2(double h_) : h(h_), inv_h(1.0 / h_), a0(norm(h_)), a2(norm(h_) / (h_ * h_)) {}
 
   static constexpr double norm(double h) {
     constexpr double pi = std::numbers::pi;
@@ -70,8 +69,7 @@ struct CubicSpline {
   double h;
   double inv_h, a0, a2;  // 1/h, alpha, alpha/h^2
 
-  constexpr explicit CubicSpline(double h_)
-      : h(h_), inv_h(1.0 / h_), a0(norm(h_)), a2(norm(h_) / (h_ * h_)) {}
+  constexpr explicit CubicSpline(double h_) : h(h_), inv_h(1.0 / h_), a0(norm(h_)), a2(norm(h_) / (h_ * h_)) {}
 
   static constexpr double norm(double h) {
     constexpr double pi = std::numbers::pi;

@@ -93,8 +93,7 @@ void pair_loop_recording(const CellList<D>& cells, const FieldView<D>& f, const 
                          Store&& store, Threading threading, NeighbourList<D>& list) {
   const detail::Recording<D, Terms> rec{terms, list};
   pair_loop<D>(
-      cells, f, kernel, rec,
-      [&](std::size_t a, const Accumulator<D>& acc) { store(a, acc); }, threading,
+      cells, f, kernel, rec, [&](std::size_t a, const Accumulator<D>& acc) { store(a, acc); }, threading,
       [&](std::size_t a) { list.begin_particle(a); });
   list.finish();
 }

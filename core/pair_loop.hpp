@@ -50,8 +50,8 @@ struct NoStart {
 
 /// `start(a)`, when given, is called before particle a's sums begin.
 template <int D, class Kernel, class Terms, class Store, class Start = detail::NoStart>
-void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& kernel, const Terms& terms,
-               Store&& store, Threading threading, Start&& start = {}) {
+void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& kernel, const Terms& terms, Store&& store,
+               Threading threading, Start&& start = {}) {
   const double s2 = kernel.support() * kernel.support();
   const long nc = static_cast<long>(cells.cells());
 #pragma omp parallel for schedule(dynamic, 64) if (threading == Threading::openmp)

@@ -52,10 +52,10 @@ struct PairGeom {
 /// What a pass accumulates for particle a.
 template <int D>
 struct Accumulator {
-  double a[D] = {};    // acceleration
-  double drho = 0.0;   // density rate
-  double num = 0.0;    // Shepard numerator  sum m_b W_ab
-  double den = 0.0;    // Shepard denominator sum m_b/rho_b W_ab
+  double a[D] = {};   // acceleration
+  double drho = 0.0;  // density rate
+  double num = 0.0;   // Shepard numerator  sum m_b W_ab
+  double den = 0.0;   // Shepard denominator sum m_b/rho_b W_ab
 };
 
 /// Eq. (5), first term: -sum m_b (p_a + p_b)/(rho_a rho_b) grad_a W_ab.
@@ -136,7 +136,7 @@ struct DensityDiffusion {
   double h;
   double c0;
   double rho0;
-  Vec<D> g;      // gravity vector, m/s^2
+  Vec<D> g;  // gravity vector, m/s^2
   void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& geo, Accumulator<D>& acc) const {
     double gr = 0.0;
     for (int d = 0; d < D; ++d) gr += g[d] * geo.dx[d];

@@ -25,16 +25,16 @@ class ParticleSet {
  public:
   /// Named columns. Vector fields occupy D consecutive columns.
   enum Column : int {
-    kX = 0,                  // position, m
-    kV = kX + D,             // velocity, m/s
-    kAcc = kV + D,           // acceleration, m/s^2 (derived each step)
-    kVHalf = kAcc + D,       // leap-frog half-step velocity, m/s
-    kRho = kVHalf + D,       // density, kg/m^3
-    kP,                      // pressure, Pa
-    kM,                      // mass, kg (per unit depth in 2D)
-    kDrho,                   // density rate, kg/m^3/s (derived each step)
-    kRhoHalf,                // leap-frog half-step density, kg/m^3
-    kWork,                   // scratch for passes that must not overwrite inputs
+    kX = 0,             // position, m
+    kV = kX + D,        // velocity, m/s
+    kAcc = kV + D,      // acceleration, m/s^2 (derived each step)
+    kVHalf = kAcc + D,  // leap-frog half-step velocity, m/s
+    kRho = kVHalf + D,  // density, kg/m^3
+    kP,                 // pressure, Pa
+    kM,                 // mass, kg (per unit depth in 2D)
+    kDrho,              // density rate, kg/m^3/s (derived each step)
+    kRhoHalf,           // leap-frog half-step density, kg/m^3
+    kWork,              // scratch for passes that must not overwrite inputs
     kNumColumns
   };
 

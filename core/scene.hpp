@@ -14,8 +14,8 @@ namespace reefsph {
 
 /// [time]
 struct TimeParams {
-  double end = 0.0;         // simulated time, s (required)
-  double dt_factor = 0.1;   // eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g))
+  double end = 0.0;        // simulated time, s (required)
+  double dt_factor = 0.1;  // eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g))
   static TimeParams read(Section s);
 };
 
@@ -36,23 +36,23 @@ struct FluidParams {
 
 /// [particles]
 struct ParticleParams {
-  double dp = 0.0;                     // lattice spacing, m (required)
-  double h_over_dp = 1.25;             // h = h_over_dp * dp (paper: 2h = 6.25 mm at dp = 2.5 mm)
+  double dp = 0.0;                         // lattice spacing, m (required)
+  double h_over_dp = 1.25;                 // h = h_over_dp * dp (paper: 2h = 6.25 mm at dp = 2.5 mm)
   double min_wall_distance_over_dp = 0.5;  // lattice points closer to a wall are dropped
   static ParticleParams read(Section s);
 };
 
 /// [scheme]
 struct SchemeParams {
-  std::string name = "improved";   // "improved" | "conventional"
-  long shepard_interval = 20;      // steps between Shepard smoothings; 0 = off
+  std::string name = "improved";            // "improved" | "conventional"
+  long shepard_interval = 20;               // steps between Shepard smoothings; 0 = off
   std::string shepard_correction = "none";  // "none" (eq. 12) | "hydrostatic"
-  double beta_av = 0.1;            // artificial viscosity beta_av, eq. (5)-(7)
-  double eta2_over_h2 = 0.01;      // softening eta^2 / h^2, eq. (6), (8)
-  double viscosity = 1.0e-3;       // dynamic viscosity mu, Pa s, eq. (8) (conventional)
-  double xi = 4.96333;             // Cleary's xi, eq. (8) (conventional)
-  std::string density_diffusion = "none";  // "none" | "fourtakas"
-  double diffusion_delta = 0.1;    // delta of the density diffusion term
+  double beta_av = 0.1;                     // artificial viscosity beta_av, eq. (5)-(7)
+  double eta2_over_h2 = 0.01;               // softening eta^2 / h^2, eq. (6), (8)
+  double viscosity = 1.0e-3;                // dynamic viscosity mu, Pa s, eq. (8) (conventional)
+  double xi = 4.96333;                      // Cleary's xi, eq. (8) (conventional)
+  std::string density_diffusion = "none";   // "none" | "fourtakas"
+  double diffusion_delta = 0.1;             // delta of the density diffusion term
   static SchemeParams read(Section s);
 };
 
@@ -91,15 +91,16 @@ struct LimitParams {
 /// wave maker.
 struct WaveParams {
   bool enabled = false;
-  std::string case_name;            // "A1".."A4" (Table 1) or "custom"
-  double height = 0.0;              // target wave height H, m
-  double period = 0.0;              // T, s
-  double depth = 0.0;               // still-water depth at the paddle, m
-  std::string paddle;               // name of the [[walls.line]] that moves
-  double ramp_periods = 2.0;        // target ramped in over this many periods
-  double drift_periods = 10.0;      // paddle drift restoring time, in periods; 0 = off
-  double eta0_offset_over_dp = 3.0; // eta_0 is read this far in front of the paddle (clear of the kernel cut at its face)
-  bool absorbing = true;            // eq. (14) with 2 eta_D - eta_0; false: eta_D alone
+  std::string case_name;        // "A1".."A4" (Table 1) or "custom"
+  double height = 0.0;          // target wave height H, m
+  double period = 0.0;          // T, s
+  double depth = 0.0;           // still-water depth at the paddle, m
+  std::string paddle;           // name of the [[walls.line]] that moves
+  double ramp_periods = 2.0;    // target ramped in over this many periods
+  double drift_periods = 10.0;  // paddle drift restoring time, in periods; 0 = off
+  double eta0_offset_over_dp =
+      3.0;                // eta_0 is read this far in front of the paddle (clear of the kernel cut at its face)
+  bool absorbing = true;  // eq. (14) with 2 eta_D - eta_0; false: eta_D alone
   static WaveParams read(Section s);
 };
 
@@ -114,10 +115,10 @@ struct DampingParams {
 
 /// [gauges]
 struct GaugeParams {
-  double interval = 0.0;            // s between rows of gauges.csv (and paddle.csv)
-  double still_level = 0.0;         // still-water level, m (default: first water region's surface)
+  double interval = 0.0;                               // s between rows of gauges.csv (and paddle.csv)
+  double still_level = 0.0;                            // still-water level, m (default: first water region's surface)
   std::vector<std::pair<std::string, double>> points;  // [[gauges.point]] name, x
-  std::vector<std::string> reflection_pair;  // two gauge names for the two-gauge reflection analysis
+  std::vector<std::string> reflection_pair;            // two gauge names for the two-gauge reflection analysis
   static GaugeParams read(Section s, double default_interval, double default_level);
 };
 

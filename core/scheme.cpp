@@ -76,8 +76,11 @@ struct ForceStore {
   std::span<double> ax, ay;
   std::span<const double> x, y;
   explicit ForceStore(StepContext& c)
-      : ctx(c), ax(c.state.particles.acc(0)), ay(c.state.particles.acc(1)),
-        x(c.state.particles.x(0)), y(c.state.particles.x(1)) {}
+      : ctx(c),
+        ax(c.state.particles.acc(0)),
+        ay(c.state.particles.acc(1)),
+        x(c.state.particles.x(0)),
+        y(c.state.particles.x(1)) {}
   Vec2 total(std::size_t a, const Accumulator<D>& acc) const {
     Vec2 f(acc.a[0] + ctx.gravity.x(), acc.a[1] + ctx.gravity.y());
     if (!ctx.walls.empty()) {

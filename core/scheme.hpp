@@ -33,7 +33,7 @@ struct StepContext {
   bool reference_loop;  // all-pairs loop instead of cell lists (testing)
   double dt;
   Vec2 gravity;
-  long lost = 0;        // particles found behind a wall in this step
+  long lost = 0;  // particles found behind a wall in this step
 };
 
 class Scheme {

@@ -116,8 +116,15 @@ void Simulation::step() {
   domain_.exchange(state_.particles);
   cells_.build(state_.particles);
   if (paddle_line_ >= 0) drive_paddle();
-  StepContext ctx{state_, cells_, walls_, domain_, scene_, threading_, scene_.run.loop == "reference",
-                  dt_, Vec2(0.0, -scene_.fluid.g)};
+  StepContext ctx{state_,
+                  cells_,
+                  walls_,
+                  domain_,
+                  scene_,
+                  threading_,
+                  scene_.run.loop == "reference",
+                  dt_,
+                  Vec2(0.0, -scene_.fluid.g)};
   scheme_->step(ctx);
   if (scene_.damping.enabled) damp();
   if (paddle_line_ >= 0) state_.paddle.x += dt_ * state_.paddle.v;
@@ -136,7 +143,8 @@ void Simulation::check_health() {
   const auto id = ps.id();
   for (std::size_t i = 0; i < ps.owned() && bad == 0; ++i) {
     const double x = ps.x(0)[i], y = ps.x(1)[i], u = ps.v(0)[i], w = ps.v(1)[i], r = ps.rho()[i];
-    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(u) && std::isfinite(w) && std::isfinite(r);
+    const bool finite =
+        std::isfinite(x) && std::isfinite(y) && std::isfinite(u) && std::isfinite(w) && std::isfinite(r);
     const bool dense = finite && std::abs(r - rho0) / rho0 > scene_.limits.max_density_error;
     const bool fast = finite && u * u + w * w > vmax * vmax;
     const bool out = finite && (x < box_lo_.x() || y < box_lo_.y() || x > box_hi_.x() || y > box_hi_.y());
@@ -146,11 +154,11 @@ void Simulation::check_health() {
     if (!finite)
       why << "particle " << id[i] << " has a non-finite position, velocity or density";
     else if (dense)
-      why << "particle " << id[i] << " density " << r << " kg/m^3 is off rho0 by more than limits.max_density_error = "
-          << scene_.limits.max_density_error;
+      why << "particle " << id[i] << " density " << r
+          << " kg/m^3 is off rho0 by more than limits.max_density_error = " << scene_.limits.max_density_error;
     else if (fast)
-      why << "particle " << id[i] << " speed " << std::hypot(u, w) << " m/s exceeds limits.max_speed_over_c0 * c0 = "
-          << vmax << " m/s";
+      why << "particle " << id[i] << " speed " << std::hypot(u, w)
+          << " m/s exceeds limits.max_speed_over_c0 * c0 = " << vmax << " m/s";
     else
       why << "particle " << id[i] << " left the domain box at (" << x << ", " << y << ")";
   }
@@ -200,8 +208,8 @@ std::size_t Simulation::global_particles() {
 }
 
 std::size_t Simulation::memory_bytes() const {
-  const std::size_t per_particle = (ParticleSet<2>::kNumColumns + 1) * sizeof(double) + 2 * sizeof(std::uint64_t) +
-                                   2 * sizeof(std::uint32_t);
+  const std::size_t per_particle =
+      (ParticleSet<2>::kNumColumns + 1) * sizeof(double) + 2 * sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t);
   const std::size_t per_cell = CellList<2>::kStencil * sizeof(std::int32_t) + 4 * sizeof(std::uint32_t);
   return state_.particles.capacity() * per_particle + cells_.cells() * per_cell;
 }

@@ -8,13 +8,13 @@
 #include <string>
 
 #include "core/cell_list.hpp"
-#include "core/kernels.hpp"
-#include "core/waves.hpp"
 #include "core/domain.hpp"
+#include "core/kernels.hpp"
 #include "core/scene.hpp"
 #include "core/scheme.hpp"
 #include "core/state.hpp"
 #include "core/walls.hpp"
+#include "core/waves.hpp"
 
 namespace reefsph {
 
@@ -28,14 +28,14 @@ class InstabilityError : public std::runtime_error {
 struct Diagnostics {
   double time = 0.0;
   long step = 0;
-  double mass = 0.0;              // kg (per unit depth in 2D)
-  Vec2 momentum = Vec2::Zero();   // kg m/s
-  double kinetic_energy = 0.0;    // J
-  double potential_energy = 0.0;  // J, m g y
-  double internal_energy = 0.0;   // J, sum m c0^2 (ln(rho/rho0) + rho0/rho - 1), the work of eq. (10)
-  double wall_energy = 0.0;       // J, spring energy of the wall layer (13)
-  double max_speed = 0.0;         // m/s
-  double max_density_error = 0.0; // max |rho - rho0| / rho0
+  double mass = 0.0;               // kg (per unit depth in 2D)
+  Vec2 momentum = Vec2::Zero();    // kg m/s
+  double kinetic_energy = 0.0;     // J
+  double potential_energy = 0.0;   // J, m g y
+  double internal_energy = 0.0;    // J, sum m c0^2 (ln(rho/rho0) + rho0/rho - 1), the work of eq. (10)
+  double wall_energy = 0.0;        // J, spring energy of the wall layer (13)
+  double max_speed = 0.0;          // m/s
+  double max_density_error = 0.0;  // max |rho - rho0| / rho0
 };
 
 class Simulation {
@@ -103,6 +103,5 @@ class Simulation {
   long lost_since_check_ = 0;
   std::vector<std::string> warnings_;
 };
-
 
 }  // namespace reefsph

@@ -43,9 +43,9 @@ class Walls {
 
   /// Force on one particle at x.
   struct Contact {
-    Vec2 acc = Vec2::Zero();     // m/s^2
-    double energy = 0.0;         // spring energy per unit mass, J/kg
-    bool lost = false;           // more than d behind a wall
+    Vec2 acc = Vec2::Zero();  // m/s^2
+    double energy = 0.0;      // spring energy per unit mass, J/kg
+    bool lost = false;        // more than d behind a wall
   };
   /// Uses the per-cell lists of bind(); `cell` is the Morton rank of x's cell.
   Contact contact(const Vec2& x, std::size_t cell) const;
@@ -94,7 +94,7 @@ class Walls {
   std::vector<Polyline> lines_;
   WallLayer layer_;
   std::vector<Segment> segments_;
-  std::vector<Vertex> convex_;  // vertices convex as seen from the water
+  std::vector<Vertex> convex_;      // vertices convex as seen from the water
   std::vector<Segment> segments0_;  // scene positions, for moving lines
   std::vector<Vertex> convex0_;
   std::vector<LineRange> ranges_;

@@ -2,8 +2,8 @@
 #include "core/waves.hpp"
 
 #include <algorithm>
-#include <complex>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <stdexcept>
 

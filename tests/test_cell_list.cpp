@@ -84,8 +84,9 @@ TEST(CellList, NeighbourSetsEqualBruteForce) {
     cl.setup(Grid<2>::cover(Vec2(-0.1, -0.1), Vec2(1.1, 1.1), cell), ps.size());
     cl.build(ps);
     Pairs got;
-    pair_loop<2>(cl, field_view(ps), k, Recorder{ps.id().data(), &got}, [](std::size_t, const Accumulator<2>&) {},
-                 Threading::serial);
+    pair_loop<2>(
+        cl, field_view(ps), k, Recorder{ps.id().data(), &got}, [](std::size_t, const Accumulator<2>&) {},
+        Threading::serial);
     EXPECT_EQ(got, expected) << "seed " << seed;
     EXPECT_EQ(got.count({9000, 9001}), 0u) << "a pair at exactly 2h is outside the support";
     EXPECT_EQ(got.count({9002, 9003}), 1u) << "a pair just inside 2h is a neighbour pair";

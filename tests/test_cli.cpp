@@ -47,10 +47,10 @@ TEST(Cli, BadScenesExitTwoAndNameTheKey) {
     std::string from, to, key;
   };
   const Case cases[] = {
-      {"dp = 0.00625", "", "particles.dp"},                   // missing key
-      {"dp = 0.00625", "dp = \"small\"", "particles.dp"},     // wrong type
-      {"dp = 0.00625", "dp = -0.00625", "particles.dp"},      // negative
-      {"c0 = 50.0", "c0 = 50.0\nmach = 3", "fluid.mach"},     // unknown key
+      {"dp = 0.00625", "", "particles.dp"},                // missing key
+      {"dp = 0.00625", "dp = \"small\"", "particles.dp"},  // wrong type
+      {"dp = 0.00625", "dp = -0.00625", "particles.dp"},   // negative
+      {"c0 = 50.0", "c0 = 50.0\nmach = 3", "fluid.mach"},  // unknown key
   };
   for (const auto& c : cases) {
     std::string text = good;
@@ -73,8 +73,10 @@ TEST(Cli, BadScenesExitTwoAndNameTheKey) {
 
 TEST(Cli, ShortRunWritesOutputsAndConservesMass) {
   const auto dir = temp_dir("run");
-  const Result r = run("run dam-break --quiet --threads 2 --set time.end=0.01 --set output.snapshot_interval=0.005 "
-                       "--out " + dir.string());
+  const Result r =
+      run("run dam-break --quiet --threads 2 --set time.end=0.01 --set output.snapshot_interval=0.005 "
+          "--out " +
+          dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"run.json", "diagnostics.csv", "snapshots.h5", "snapshots.xdmf"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;

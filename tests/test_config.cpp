@@ -78,9 +78,9 @@ TEST(Config, UnknownKeyIsAnError) {
   EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
   EXPECT_NE(e.find("my.toml:8"), std::string::npos) << e;
   EXPECT_NE(error_of(kMinimal, {"particles.dpp=1"}).find("unknown key"), std::string::npos);
-  EXPECT_NE(error_of(std::string(kMinimal) + "[[water]]\npolygon = [[0,0],[1,0],[1,1]]\ndepth = 2\n")
-                .find("water[1].depth"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(std::string(kMinimal) + "[[water]]\npolygon = [[0,0],[1,0],[1,1]]\ndepth = 2\n").find("water[1].depth"),
+      std::string::npos);
 }
 
 TEST(Config, SyntaxErrorNamesLine) {

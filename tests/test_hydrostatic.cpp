@@ -66,8 +66,13 @@ TEST(Hydrostatic, ImprovedSchemeHoldsStillWater) {
     }
     // Free-surface level: mean height of the top row of particles.
     std::nth_element(ys.begin(), ys.end() - static_cast<long>(per_row), ys.end());
-    const double level = std::accumulate(ys.end() - static_cast<long>(per_row), ys.end(), 0.0) / static_cast<double>(per_row);
-    return Sample{sim.state().time, p_in / ph_in - 1, p_bed / ph_bed - 1, p_side / ph_side - 1, level,
+    const double level =
+        std::accumulate(ys.end() - static_cast<long>(per_row), ys.end(), 0.0) / static_cast<double>(per_row);
+    return Sample{sim.state().time,
+                  p_in / ph_in - 1,
+                  p_bed / ph_bed - 1,
+                  p_side / ph_side - 1,
+                  level,
                   sim.diagnostics().kinetic_energy};
   };
 

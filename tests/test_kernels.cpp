@@ -29,8 +29,7 @@ double radial_integral(const K& k) {
 // m0 = sum V W, m1_i = sum V (x_b - x0)_i W, g0_i = sum V dW/dx0_i,
 // g1_ij = sum V (x_b - x0)_i dW/dx0_j, with W = W(x0 - x_b).
 template <int D, class K>
-void lattice_moments(const K& k, double dp, const double* offset, double& m0, double* m1, double* g0,
-                     double (*g1)[3]) {
+void lattice_moments(const K& k, double dp, const double* offset, double& m0, double* m1, double* g0, double (*g1)[3]) {
   const int n = static_cast<int>(std::ceil(k.support() / dp)) + 2;
   const double vol = std::pow(dp, D);
   m0 = 0.0;

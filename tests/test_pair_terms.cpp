@@ -196,8 +196,8 @@ TEST(PairTerms, FastLoopEqualsReferenceLoop) {
   // the sums agree to rounding. Tolerance 1e-12 of the field's largest value.
   ParticleSet<2> ps = cloud(11);
   CellList<2> cl = cells_for(ps);
-  using All = TermList<2, PressureSymmetric<2>, ArtificialViscosity<2>, LaminarViscosity<2>, Continuity<2>,
-                       ShepardSums<2>>;
+  using All =
+      TermList<2, PressureSymmetric<2>, ArtificialViscosity<2>, LaminarViscosity<2>, Continuity<2>, ShepardSums<2>>;
   const All all{{PressureSymmetric<2>{}, ArtificialViscosity<2>{0.1, kH, kEta2},
                  LaminarViscosity<2>{4.96333, 1e-3, kEta2}, Continuity<2>{}, ShepardSums<2>{}}};
   const WendlandC2<2> k{kH};
@@ -234,9 +234,9 @@ TEST(PairTerms, NeighbourListReplayEqualsCellLoopBitwise) {
     list.prepare(ps.size());
     Result force;
     force.ax.assign(ps.size(), 0);
-    pair_loop_recording<2>(cl, field_view(ps), k, kImproved,
-                           [&](std::size_t a, const Accumulator<2>& acc) { force.ax[a] = acc.a[0]; },
-                           Threading::openmp, list);
+    pair_loop_recording<2>(
+        cl, field_view(ps), k, kImproved, [&](std::size_t a, const Accumulator<2>& acc) { force.ax[a] = acc.a[0]; },
+        Threading::openmp, list);
     if (attempt == 0) {
       EXPECT_FALSE(list.valid()) << "4 slots cannot hold ~20 neighbours";
       continue;
@@ -244,8 +244,9 @@ TEST(PairTerms, NeighbourListReplayEqualsCellLoopBitwise) {
     ASSERT_TRUE(list.valid()) << "prepare() must grow the list after an overflow";
     EXPECT_EQ(force.ax, run(ps, &cl, k, kImproved, Threading::serial).ax) << "recording changed the force sums";
     std::vector<double> replay(ps.size());
-    list_pair_loop<2>(list, ps.size(), field_view(ps), TermList<2, Continuity<2>>{},
-                      [&](std::size_t a, const Accumulator<2>& acc) { replay[a] = acc.drho; }, Threading::openmp);
+    list_pair_loop<2>(
+        list, ps.size(), field_view(ps), TermList<2, Continuity<2>>{},
+        [&](std::size_t a, const Accumulator<2>& acc) { replay[a] = acc.drho; }, Threading::openmp);
     EXPECT_EQ(replay, run(ps, &cl, k, TermList<2, Continuity<2>>{}, Threading::serial).drho);
   }
 }

@@ -12,11 +12,11 @@ using namespace reefsph::testing;
 namespace {
 
 std::map<std::uint64_t, std::array<double, 5>> run_steps(const std::string& scheme, const std::string& loop,
-                                                          Threading th, int steps) {
+                                                         Threading th, int steps) {
   // A coarse dam break (a/dp = 10, 200 particles) through the first 300
   // steps of its collapse, with Shepard smoothing every 20 steps.
-  const Scene sc = builtin("dam-break", {"particles.dp=0.0146", "scheme.name=" + scheme, "run.loop=" + loop,
-                                         "scheme.shepard_interval=20"});
+  const Scene sc = builtin(
+      "dam-break", {"particles.dp=0.0146", "scheme.name=" + scheme, "run.loop=" + loop, "scheme.shepard_interval=20"});
   SerialDomain dom;
   Simulation sim(sc, dom, th);
   for (int s = 0; s < steps; ++s) sim.step();

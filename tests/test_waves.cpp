@@ -39,7 +39,7 @@ TEST(Waves, PistonTransferFunction) {
 TEST(Waves, TargetRampsInSmoothly) {
   const TargetWave w{0.06, 2.0, 2.0};
   EXPECT_EQ(w.eta(0.0), 0.0);
-  EXPECT_DOUBLE_EQ(w.ramp(2.0), 0.5);   // half way through the 4 s ramp
+  EXPECT_DOUBLE_EQ(w.ramp(2.0), 0.5);  // half way through the 4 s ramp
   EXPECT_DOUBLE_EQ(w.ramp(4.0), 1.0);
   EXPECT_NEAR(w.eta(4.5), 0.03 * std::sin(std::numbers::pi * 4.5), 1e-15);
 }
