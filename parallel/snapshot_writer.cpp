@@ -71,6 +71,15 @@ void SnapshotWriter::write(const SimState& st) {
       for (int d = 0; d < 2; ++d) buf_[2 * i + d] = field == 0 ? ps.x(d)[i] : ps.v(d)[i];
     write_dataset(g, field == 0 ? "position" : "velocity", H5T_NATIVE_DOUBLE, buf_.data(), n, 2);
   }
+  // Vertex connectivity 0..n-1, shared by every snapshot of n particles:
+  // ParaView draws points only as cells, and XDMF's Polyvertex topology
+  // needs it explicitly.
+  const std::string vertices = "vertices_" + std::to_string(n);
+  if (H5Lexists(file_, vertices.c_str(), H5P_DEFAULT) <= 0) {
+    ids_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) ids_[i] = i;
+    write_dataset(file_, vertices.c_str(), H5T_NATIVE_UINT64, ids_.data(), n, 1);
+  }
   write_dataset(g, "density", H5T_NATIVE_DOUBLE, ps.rho().data(), n, 1);
   write_dataset(g, "pressure", H5T_NATIVE_DOUBLE, ps.p().data(), n, 1);
   H5Gclose(g);
@@ -95,7 +104,10 @@ void SnapshotWriter::write_xdmf() const {
       };
       o << "   <Grid Name=\"" << e.group.substr(e.group.rfind('/') + 1) << "\" GridType=\"Uniform\">\n"
         << "    <Time Value=\"" << e.time << "\"/>\n"
-        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
+        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n"
+        << "     <DataItem Dimensions=\"" << n
+        << "\" NumberType=\"UInt\" Precision=\"8\" Format=\"HDF\">snapshots.h5:/vertices_" << n << "</DataItem>\n"
+        << "    </Topology>\n"
         << "    <Geometry GeometryType=\"XY\">\n";
       item("position", n + " 2", "Float", 8);
       o << "    </Geometry>\n    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n";

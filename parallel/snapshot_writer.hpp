@@ -3,6 +3,7 @@
 /// /snapshots/NNNNNN with attribute `time` (s) and datasets `id` (N),
 /// `position` (N x 2, m), `velocity` (N x 2, m/s), `density` (N, kg/m^3) and
 /// `pressure` (N, Pa). Rows are in storage (cell) order: match particles by id.
+/// `/vertices_N` holds 0..N-1, the vertex cells the XDMF index points to.
 ///
 /// Safety: the HDF5 file is closed after every snapshot, and the XDMF index is
 /// rewritten through a temporary file and a rename, so a later failure never

@@ -103,6 +103,12 @@ TEST(Cli, ShortRunWritesOutputsAndConservesMass) {
   };
   EXPECT_EQ(column(first, 2), column(last, 2));
   EXPECT_NE(column(first, 1), column(last, 1));
+  // ParaView draws points only as cells: the XDMF index must give the
+  // Polyvertex topology its connectivity (checked in ParaView 5.11).
+  std::ifstream xd(dir / "snapshots.xdmf");
+  const std::string xdmf((std::istreambuf_iterator<char>(xd)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xdmf.find("TopologyType=\"Polyvertex\" NumberOfElements=\"3200\""), std::string::npos);
+  EXPECT_NE(xdmf.find("snapshots.h5:/vertices_3200"), std::string::npos);
   std::ifstream js(dir / "run.json");
   const std::string run_json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
   for (const char* key : {"\"code_version\"", "\"particles\": 3200", "\"dt\"", "\"c0\"", "\"steps\"",
