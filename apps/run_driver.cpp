@@ -133,11 +133,14 @@ class WaveRecorder {
       cg = 0.5 * (1.0 + 2.0 * kd / std::sinh(2.0 * kd)) * sim.target().omega() / K;
       ramp_end = w.ramp_periods * w.period;
     }
+    auto analysed_from = [&](double x) {
+      return ramp_end + (cg > 0.0 ? std::abs(x - sim.paddle_scene_x()) / cg : 0.0);
+    };
     std::map<std::string, double> mean_h;
     auto gauges = nlohmann::ordered_json::object();
     for (std::size_t i = 0; i < records_.size(); ++i) {
       const auto& [name, x] = sc_.gauges.points[i];
-      const double from = ramp_end + (cg > 0.0 ? std::abs(x - sim.paddle_scene_x()) / cg : 0.0);
+      const double from = analysed_from(x);
       std::vector<double> t, e;
       for (std::size_t k = 0; k < times_.size(); ++k)
         if (std::isfinite(records_[i][k])) {
@@ -176,7 +179,7 @@ class WaveRecorder {
         if (sc_.gauges.points[i].first == pair[1]) i2 = i;
       }
       const double x1 = sc_.gauges.points[i1].second, x2 = sc_.gauges.points[i2].second;
-      const double from = ramp_end + std::max(std::abs(x1), std::abs(x2)) / cg;
+      const double from = std::max(analysed_from(x1), analysed_from(x2));
       nlohmann::ordered_json refl = {{"gauges", pair}};
       try {
         const Reflection rf = two_gauge_reflection(times_, records_[i1], records_[i2], x1, x2, sim.target().omega(),

@@ -50,7 +50,6 @@ void Walls::make_moving(std::size_t index) {
 
 void Walls::move(std::size_t index, const Vec2& offset) {
   LineRange& r = ranges_.at(index);
-  r.offset = offset;
   for (std::size_t i = r.seg_begin; i < r.seg_end; ++i) segments_[i].a = segments0_[i].a + offset;
   for (std::size_t i = r.vtx_begin; i < r.vtx_end; ++i) convex_[i].p = convex0_[i].p + offset;
 }

@@ -86,7 +86,6 @@ class Walls {
   struct LineRange {
     std::size_t seg_begin, seg_end, vtx_begin, vtx_end;
     bool moving = false;
-    Vec2 offset = Vec2::Zero();
   };
   void add_moving(const Vec2& x, Contact& c) const;
   void add_vertex(const Vertex& v, const Vec2& x, Contact& c) const;
