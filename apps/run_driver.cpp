@@ -80,7 +80,7 @@ class WaveRecorder {
     if (!sc.gauges.points.empty()) {
       gauges_.open(dir / "gauges.csv");
       gauges_ << "time";
-      for (const auto& [name, x] : sc.gauges.points) gauges_ << "," << name;
+      for (const auto& g : sc.gauges.points) gauges_ << "," << g.name;
       gauges_ << "\n";
       records_.resize(sc.gauges.points.size());
     }
@@ -139,7 +139,7 @@ class WaveRecorder {
     std::map<std::string, double> mean_h;
     auto gauges = nlohmann::ordered_json::object();
     for (std::size_t i = 0; i < records_.size(); ++i) {
-      const auto& [name, x] = sc_.gauges.points[i];
+      const auto& [name, x, on_paddle] = sc_.gauges.points[i];
       const double from = analysed_from(x);
       std::vector<double> t, e;
       for (std::size_t k = 0; k < times_.size(); ++k)
@@ -175,10 +175,10 @@ class WaveRecorder {
     if (w.enabled && pair.size() == 2 && !times_.empty()) {
       std::size_t i1 = 0, i2 = 0;
       for (std::size_t i = 0; i < sc_.gauges.points.size(); ++i) {
-        if (sc_.gauges.points[i].first == pair[0]) i1 = i;
-        if (sc_.gauges.points[i].first == pair[1]) i2 = i;
+        if (sc_.gauges.points[i].name == pair[0]) i1 = i;
+        if (sc_.gauges.points[i].name == pair[1]) i2 = i;
       }
-      const double x1 = sc_.gauges.points[i1].second, x2 = sc_.gauges.points[i2].second;
+      const double x1 = sc_.gauges.points[i1].x, x2 = sc_.gauges.points[i2].x;
       const double from = std::max(analysed_from(x1), analysed_from(x2));
       nlohmann::ordered_json refl = {{"gauges", pair}};
       try {

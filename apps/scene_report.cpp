@@ -58,7 +58,11 @@ nlohmann::ordered_json scene_parameters(const Scene& s) {
   if (s.damping.enabled)
     j["damping"] = {{"x_start", s.damping.x_start}, {"x_end", s.damping.x_end}, {"rate", s.damping.rate}};
   auto gauges = nlohmann::ordered_json::array();
-  for (const auto& [name, x] : s.gauges.points) gauges.push_back({{"name", name}, {"x", x}});
+  for (const auto& g : s.gauges.points) {
+    nlohmann::ordered_json point = {{"name", g.name}, {"x", g.x}};
+    if (g.on_paddle) point["on_paddle"] = true;
+    gauges.push_back(point);
+  }
   j["gauges"] = {{"interval", s.gauges.interval},
                  {"still_level", s.gauges.still_level},
                  {"reflection_pair", s.gauges.reflection_pair},

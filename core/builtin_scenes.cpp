@@ -159,6 +159,7 @@ reflection_pair = ["W2", "W3"]  # before the reef: incident and reflected waves
 [[gauges.point]]
 name = "W1"
 x = 0.0
+on_paddle = true        # reads 3 dp in front of the moving paddle, as eta_0
 [[gauges.point]]
 name = "W2"
 x = 1.0
@@ -234,6 +235,7 @@ reflection_pair = ["W2", "G2"]   # 1 m apart: K dx = 1.8 rad for case A4
 [[gauges.point]]
 name = "W1"
 x = 0.0
+on_paddle = true        # reads 3 dp in front of the moving paddle, as eta_0
 [[gauges.point]]
 name = "W2"
 x = 1.0

@@ -7,18 +7,12 @@
 #pragma once
 
 #include <cmath>
-#include <string>
 
 #include "core/cell_list.hpp"
 #include "core/kernels.hpp"
 #include "core/particles.hpp"
 
 namespace reefsph {
-
-struct GaugePoint {
-  std::string name;
-  double x = 0.0;  // m
-};
 
 /// Height (m) of the free surface above y = 0 at x; NaN where no particle is
 /// within one kernel support of the line (a dry gauge).

@@ -123,7 +123,8 @@ WaveParams WaveParams::read(Section s) {
     }
   // Explicit values win over the case's; the case is then reported as custom.
   const bool named = p.case_name != "custom";
-  p.height = s.real("height", named ? std::optional<double>(h0) : std::nullopt, Range::positive());
+  // Height 0 is still water with the absorbing paddle live (eta_D = 0).
+  p.height = s.real("height", named ? std::optional<double>(h0) : std::nullopt, Range::non_negative());
   p.period = s.real("period", named ? std::optional<double>(t0) : std::nullopt, Range::positive());
   if (named && (p.height != h0 || p.period != t0)) p.case_name = "custom";
   p.depth = s.real("depth", std::nullopt, Range::positive());
@@ -146,22 +147,25 @@ DampingParams DampingParams::read(Section s) {
   return p;
 }
 
-GaugeParams GaugeParams::read(Section s, double default_interval, double default_level) {
+GaugeParams GaugeParams::read(Section s, double default_interval, double default_level, bool has_wave_maker) {
   GaugeParams p;
   p.interval = s.real("interval", default_interval, Range::positive());
   p.still_level = s.real("still_level", default_level);
   for (auto& t : s.tables("point")) {
     const std::string name = t.text("name", std::nullopt, {});
     for (const auto& q : p.points)
-      if (q.first == name) t.fail("name", "two gauges have the same name");
-    p.points.emplace_back(name, t.real("x", std::nullopt));
+      if (q.name == name) t.fail("name", "two gauges have the same name");
+    const double x = t.real("x", std::nullopt);
+    const bool on_paddle = t.boolean("on_paddle", false);
+    if (on_paddle && !has_wave_maker) t.fail("on_paddle", "needs a wave maker ([wave]) to follow");
+    p.points.push_back({name, x, on_paddle});
   }
   p.reflection_pair = s.strings("reflection_pair");
   if (!p.reflection_pair.empty()) {
     if (p.reflection_pair.size() != 2) s.fail("reflection_pair", "give two gauge names");
     for (const auto& n : p.reflection_pair) {
       bool found = false;
-      for (const auto& q : p.points) found = found || q.first == n;
+      for (const auto& q : p.points) found = found || q.name == n;
       if (!found) s.fail("reflection_pair", "'" + n + "' is not a [[gauges.point]] name");
     }
   }
@@ -178,7 +182,7 @@ GaugeParams GaugeParams::read(Section s, double default_interval, double default
       const double x = from + static_cast<double>(i) * spacing;
       char name[32];
       std::snprintf(name, sizeof name, "x=%.3f", x);
-      p.points.emplace_back(name, x);
+      p.points.push_back({name, x, false});
     }
   } else {
     s.real("array_from", 0.0);
@@ -228,7 +232,7 @@ Scene read_scene(Config& cfg) {
     if (!found) root.table("wave").fail("paddle", "names no [[walls.line]] of this scene");
   }
   sc.damping = DampingParams::read(root.table("damping"));
-  sc.gauges = GaugeParams::read(root.table("gauges"), sc.time.end / 1000.0, sc.water.front().surface);
+  sc.gauges = GaugeParams::read(root.table("gauges"), sc.time.end / 1000.0, sc.water.front().surface, sc.wave.enabled);
   sc.run = RunParams::read(root.table("run"));
   cfg.check_all_used();
   return sc;

@@ -114,12 +114,18 @@ struct DampingParams {
 };
 
 /// [gauges]
+struct GaugePoint {
+  std::string name;          // column name in gauges.csv
+  double x = 0.0;            // m, scene position
+  bool on_paddle = false;    // moves with the paddle: reads where eta_0 is read
+};
+
 struct GaugeParams {
   double interval = 0.0;                               // s between rows of gauges.csv (and paddle.csv)
   double still_level = 0.0;                            // still-water level, m (default: first water region's surface)
-  std::vector<std::pair<std::string, double>> points;  // [[gauges.point]] name, x
+  std::vector<GaugePoint> points;                      // [[gauges.point]] in order, then the array
   std::vector<std::string> reflection_pair;            // two gauge names for the two-gauge reflection analysis
-  static GaugeParams read(Section s, double default_interval, double default_level);
+  static GaugeParams read(Section s, double default_interval, double default_level, bool has_wave_maker);
 };
 
 /// [run]

@@ -67,8 +67,7 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
 void Simulation::drive_paddle() {
   auto& pd = state_.paddle;
   const auto& w = scene_.wave;
-  const double x_read = paddle_x0_ + pd.x + w.eta0_offset_over_dp * scene_.particles.dp;
-  const double eta0 = elevation_at(x_read);
+  const double eta0 = elevation_at(eta0_position());
   pd.eta_0 = std::isfinite(eta0) ? eta0 : 0.0;
   pd.eta_d = target_.eta(state_.time);
   const double drive = w.absorbing ? 2.0 * pd.eta_d - pd.eta_0 : pd.eta_d;
@@ -83,9 +82,15 @@ double Simulation::elevation_at(double x) const {
   return surface_height(state_.particles, cells_, gauge_kernel_, x) - scene_.gauges.still_level;
 }
 
+double Simulation::eta0_position() const {
+  return paddle_x0_ + state_.paddle.x + scene_.wave.eta0_offset_over_dp * scene_.particles.dp;
+}
+
 void Simulation::gauge_elevations(std::vector<double>& out) const {
-  out.resize(scene_.gauges.points.size());
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = elevation_at(scene_.gauges.points[i].second);
+  const auto& points = scene_.gauges.points;
+  out.resize(points.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = elevation_at(points[i].on_paddle && has_wave_maker() ? eta0_position() : points[i].x);
 }
 
 void Simulation::damp() {

@@ -59,6 +59,9 @@ class Simulation {
   bool has_wave_maker() const { return paddle_line_ >= 0; }
   /// Paddle position now (scene position + displacement), and where it started, m.
   double paddle_position() const { return paddle_x0_ + state_.paddle.x; }
+  /// Where eta_0 is read: eta0_offset_over_dp dp in front of the paddle face
+  /// (also where an on_paddle gauge reads).
+  double eta0_position() const;
   double paddle_scene_x() const { return paddle_x0_; }
   /// Linear theory of the target wave at the paddle: K (eq. 16) and A (eq. 15).
   double wave_number() const { return wave_K_; }
