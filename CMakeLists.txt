@@ -8,7 +8,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(REEFSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(REEFSPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(REEFSPH_NATIVE "Optimise for the build machine (-march=native)" OFF)
+# Instruction set: the pair loops are written to vectorise over neighbours,
+# which pays with AVX2 (x86-64-v3, any x86 CPU since 2013-2015). Results do
+# not depend on it: with FMA contraction off (below) every vector operation
+# rounds exactly as its scalar form.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(REEFSPH_ARCH_DEFAULT "x86-64-v3")
+else()
+  set(REEFSPH_ARCH_DEFAULT "")
+endif()
+set(REEFSPH_ARCH "${REEFSPH_ARCH_DEFAULT}" CACHE STRING
+    "-march= value for the build (x86-64-v3, native, x86-64 for any x86-64 CPU; empty: the compiler's default)")
+option(REEFSPH_NATIVE "Optimise for the build machine (-march=native; overrides REEFSPH_ARCH)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
@@ -28,8 +39,15 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(reefsph_warnings INTERFACE)
 target_compile_options(reefsph_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                   -Wno-sign-conversion)
+# sqrt need not set errno and floating-point exceptions are not trapped, so
+# that loops calling sqrt or selecting between formulas vectorise (neither
+# changes a value); no FMA contraction, so that results are the same
+# whatever the instruction set.
+target_compile_options(reefsph_warnings INTERFACE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 if(REEFSPH_NATIVE)
   target_compile_options(reefsph_warnings INTERFACE -march=native)
+elseif(REEFSPH_ARCH)
+  target_compile_options(reefsph_warnings INTERFACE -march=${REEFSPH_ARCH})
 endif()
 
 add_subdirectory(core)

@@ -10,6 +10,7 @@
 /// 10/(7 pi h^2) in 2D, 1/(pi h^3) in 3D.
 #pragma once
 
+#include <algorithm>
 #include <numbers>
 
 namespace reefsph {
@@ -42,8 +43,7 @@ struct WendlandC2 {
   /// W(r); zero outside the support.
   constexpr double W(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q;
+    const double t = std::max(0.0, 1.0 - 0.5 * q);  // 0 beyond the support: no branch
     return a0 * detail::ipow(t, 4) * (2.0 * q + 1.0);
   }
   /// dW/dr = alpha/h * (-5 q (1 - q/2)^3).
@@ -56,8 +56,7 @@ struct WendlandC2 {
   /// (dW/dr)/r, finite at r = 0: grad_a W_ab = F(r) * (r_a - r_b).
   constexpr double F(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q;
+    const double t = std::max(0.0, 1.0 - 0.5 * q);
     return a2 * (-5.0 * t * t * t);
   }
 };
@@ -78,12 +77,14 @@ struct CubicSpline {
   constexpr double alpha() const { return a0; }
   constexpr double support() const { return 2.0 * h; }
 
+  // W and F evaluate both pieces and select, so that loops calling them
+  // vectorise; the values are those of the piecewise formulas.
   constexpr double W(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    if (q <= 1.0) return a0 * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    const double t = 2.0 - q;
-    return a0 * 0.25 * t * t * t;
+    const double t = std::max(0.0, 2.0 - q);
+    const double inner = a0 * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    const double outer = a0 * 0.25 * t * t * t;
+    return q <= 1.0 ? inner : outer;
   }
   constexpr double dWdr(double r) const {
     const double q = r * inv_h;
@@ -96,10 +97,10 @@ struct CubicSpline {
   /// finite, so F is finite too.
   constexpr double F(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    if (q <= 1.0) return a2 * (-3.0 + 2.25 * q);
-    const double t = 2.0 - q;
-    return a2 * (-0.75 * t * t / q);
+    const double t = std::max(0.0, 2.0 - q);
+    const double inner = a2 * (-3.0 + 2.25 * q);
+    const double outer = a2 * (-0.75 * t * t / std::max(q, 1.0));
+    return q <= 1.0 ? inner : outer;
   }
 };
 

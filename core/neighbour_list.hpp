@@ -74,15 +74,13 @@ class NeighbourList {
 };
 
 namespace detail {
-/// Wraps a term list so that every pair it sees is also recorded.
-template <int D, class Terms>
-struct Recording {
-  static constexpr bool needs_W = Terms::needs_W;
-  const Terms& inner;
+/// Observer of a pair loop that records every pair into a neighbour list.
+template <int D>
+struct Recorder {
   NeighbourList<D>& list;
-  void operator()(const FieldView<D>& fv, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
-    list.record(static_cast<std::size_t>(a), static_cast<std::uint32_t>(b), g.F);
-    inner(fv, a, b, g, acc);
+  void begin(std::size_t a) const { list.begin_particle(a); }
+  void block(std::size_t a, const PairBlock& blk) const {
+    for (int j = 0; j < blk.n; ++j) list.record(a, blk.b[j], blk.F[j]);
   }
 };
 }  // namespace detail
@@ -91,14 +89,13 @@ struct Recording {
 template <int D, class Kernel, class Terms, class Store>
 void pair_loop_recording(const CellList<D>& cells, const FieldView<D>& f, const Kernel& kernel, const Terms& terms,
                          Store&& store, Threading threading, NeighbourList<D>& list) {
-  const detail::Recording<D, Terms> rec{terms, list};
-  pair_loop<D>(
-      cells, f, kernel, rec, [&](std::size_t a, const Accumulator<D>& acc) { store(a, acc); }, threading,
-      [&](std::size_t a) { list.begin_particle(a); });
+  detail::Recorder<D> rec{list};
+  pair_loop<D>(cells, f, kernel, terms, store, threading, rec);
   list.finish();
 }
 
-/// Replay a valid list with terms that need only dx, r^2 and F.
+/// Replay a valid list with terms that need only dx, r^2 and F, in the
+/// recording loop's order and blocks, so the sums are bitwise that loop's.
 template <int D, class Terms, class Store>
 void list_pair_loop(const NeighbourList<D>& list, std::size_t n_owned, const FieldView<D>& f, const Terms& terms,
                     Store&& store, Threading threading) {
@@ -107,22 +104,13 @@ void list_pair_loop(const NeighbourList<D>& list, std::size_t n_owned, const Fie
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
   for (long ai = 0; ai < n; ++ai) {
     const auto a = static_cast<std::size_t>(ai);
-    Accumulator<D> acc;
+    detail::Summer<D, Terms> sum;
     const int c = list.count(a);
     const std::uint32_t* idx = list.index(a);
     const double* F = list.F(a);
-    for (int k = 0; k < c; ++k) {
-      const auto b = idx[k];
-      PairGeom<D> g;
-      g.r2 = 0.0;
-      for (int d = 0; d < D; ++d) {
-        g.dx[d] = f.x[d][a] - f.x[d][b];
-        g.r2 += g.dx[d] * g.dx[d];
-      }
-      g.F = F[k];
-      terms(f, static_cast<int>(a), static_cast<int>(b), g, acc);
-    }
-    store(a, acc);
+    for (int k = 0; k < c; k += detail::kBlock)
+      sum.add(f, a, idx + k, F + k, nullptr, std::min(detail::kBlock, c - k), terms);
+    store(a, sum.total());
   }
 }
 

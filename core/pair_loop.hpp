@@ -10,8 +10,11 @@
 ///   as the reference the fast loop is tested against.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <type_traits>
 
 #include "core/cell_list.hpp"
 #include "core/pair_terms.hpp"
@@ -22,36 +25,149 @@ namespace reefsph {
 enum class Threading { serial, openmp };
 
 namespace detail {
-template <int D, class Kernel, class Terms>
-inline void visit_pair(const FieldView<D>& f, int a, int b, const Kernel& k, double s2, const Terms& terms,
-                       Accumulator<D>& acc) {
-  PairGeom<D> g;
-  g.r2 = 0.0;
-  for (int d = 0; d < D; ++d) {
-    g.dx[d] = f.x[d][a] - f.x[d][b];
-    g.r2 += g.dx[d] * g.dx[d];
-  }
-  if (g.r2 >= s2) return;
-  const double r = std::sqrt(g.r2);
-  g.F = k.F(r);
-  if constexpr (Terms::needs_W) g.W = k.W(r);
-  terms(f, a, b, g, acc);
+
+/// Pairs are summed in blocks: the terms of up to kBlock pairs are first
+/// evaluated into scratch arrays (a loop with no reduction, which the
+/// compiler vectorises over the pairs), then added into kLanes partial sums
+/// in a fixed order. Every loop driver feeds its pairs through Summer, so the
+/// cell-list loop and a neighbour-list replay give bitwise the same sums.
+constexpr int kBlock = 64;
+constexpr int kLanes = 4;
+
+/// Which Accumulator fields a term list writes (Terms::outputs).
+template <class Terms>
+constexpr bool writes(unsigned what) {
+  return (Terms::outputs & what) != 0;
 }
+
+template <int D, class Terms>
+class Summer {
+ public:
+  /// Add the pairs (a, b[j]) for j < n (n <= kBlock), with F (and W when the
+  /// terms need it) already evaluated.
+  void add(const FieldView<D>& f, std::size_t a, const std::uint32_t* b, const double* F, const double* W, int n,
+           const Terms& terms) {
+    alignas(64) double out[kOutputs][kBlock + kLanes];
+    const int ia = static_cast<int>(a);
+    for (int j = 0; j < n; ++j) {
+      const int ib = static_cast<int>(b[j]);
+      PairGeom<D> g;
+      g.r2 = 0.0;
+      for (int d = 0; d < D; ++d) {
+        g.dx[d] = f.x[d][ia] - f.x[d][ib];
+        g.r2 += g.dx[d] * g.dx[d];
+      }
+      g.F = F[j];
+      g.W = Terms::needs_W ? W[j] : 0.0;
+      Accumulator<D> t;
+      terms(f, ia, ib, g, t);
+      int c = 0;
+      if constexpr (writes<Terms>(kOutAcc))
+        for (int d = 0; d < D; ++d) out[c++][j] = t.a[d];
+      if constexpr (writes<Terms>(kOutDrho)) out[c++][j] = t.drho;
+      if constexpr (writes<Terms>(kOutShepard)) {
+        out[c++][j] = t.num;
+        out[c++][j] = t.den;
+      }
+    }
+    // Pad to whole lanes with zeros, then add lane by lane.
+    const int padded = (n + kLanes - 1) / kLanes * kLanes;
+    for (int c = 0; c < kOutputs; ++c)
+      for (int j = n; j < padded; ++j) out[c][j] = 0.0;
+    for (int c = 0; c < kOutputs; ++c)
+      for (int j = 0; j < padded; j += kLanes)
+        for (int l = 0; l < kLanes; ++l) lane_[c][l] += out[c][j + l];
+  }
+  /// The sums: lanes combined as (0 + 1) + (2 + 3).
+  Accumulator<D> total() const {
+    Accumulator<D> acc;
+    auto sum = [&](int c) { return (lane_[c][0] + lane_[c][1]) + (lane_[c][2] + lane_[c][3]); };
+    int c = 0;
+    if constexpr (writes<Terms>(kOutAcc))
+      for (int d = 0; d < D; ++d) acc.a[d] = sum(c++);
+    if constexpr (writes<Terms>(kOutDrho)) acc.drho = sum(c++);
+    if constexpr (writes<Terms>(kOutShepard)) {
+      acc.num = sum(c++);
+      acc.den = sum(c++);
+    }
+    return acc;
+  }
+
+ private:
+  static constexpr int kOutputs = (writes<Terms>(kOutAcc) ? D : 0) + (writes<Terms>(kOutDrho) ? 1 : 0) +
+                                  (writes<Terms>(kOutShepard) ? 2 : 0);
+  static_assert(kOutputs > 0, "a term list must write something");
+  static_assert(kLanes == 4, "total() combines four lanes");
+  double lane_[kOutputs][kLanes] = {};
+};
+
+/// The pairs of one particle within the support, gathered a block at a time.
+struct PairBlock {
+  alignas(64) std::uint32_t b[kBlock];
+  alignas(64) double r2[kBlock];
+  alignas(64) double F[kBlock];
+  alignas(64) double W[kBlock];
+  int n = 0;
+};
+
+/// What a loop tells an observer (the neighbour-list recorder): a particle's
+/// pairs start, then arrive a block at a time in summation order.
+struct NoObserver {
+  void begin(std::size_t) const {}
+  void block(std::size_t, const PairBlock&) const {}
+};
+
+/// Gathers the pairs of particle a from candidate ranges, evaluates the
+/// kernel for each full block and feeds it to the summer and the observer.
+template <int D, class Kernel, class Terms, class Observer>
+struct Gatherer {
+  const FieldView<D>& f;
+  const Kernel& kernel;
+  const Terms& terms;
+  Observer& observer;
+  double s2;
+  std::size_t a;
+  PairBlock blk;
+  Summer<D, Terms> sum;
+
+  /// Candidates b in [b0, b1): keep those within the support, branch-free.
+  void candidates(std::uint32_t b0, std::uint32_t b1) {
+    double xa[D];
+    for (int d = 0; d < D; ++d) xa[d] = f.x[d][a];
+    for (std::uint32_t b = b0; b < b1; ++b) {
+      double r2 = 0.0;
+      for (int d = 0; d < D; ++d) {
+        const double dx = xa[d] - f.x[d][b];
+        r2 += dx * dx;
+      }
+      blk.b[blk.n] = b;
+      blk.r2[blk.n] = r2;
+      blk.n += r2 < s2 ? 1 : 0;
+      if (blk.n == kBlock) flush();
+    }
+  }
+  void flush() {
+    const int n = blk.n;
+    for (int j = 0; j < n; ++j) {
+      const double r = std::sqrt(blk.r2[j]);
+      blk.F[j] = kernel.F(r);
+      if constexpr (Terms::needs_W) blk.W[j] = kernel.W(r);
+    }
+    observer.block(a, blk);
+    sum.add(f, a, blk.b, blk.F, blk.W, n, terms);
+    blk.n = 0;
+  }
+};
+
 }  // namespace detail
 
 /// For every owned particle a (in cell order), accumulate `terms` over all
-/// neighbours b within the kernel support (a itself included), then call
-/// store(a, acc).
-namespace detail {
-struct NoStart {
-  void operator()(std::size_t) const {}
-};
-}  // namespace detail
-
-/// `start(a)`, when given, is called before particle a's sums begin.
-template <int D, class Kernel, class Terms, class Store, class Start = detail::NoStart>
+/// neighbours b within the kernel support (a itself included), in the order
+/// (stencil cell, owned before halo, id), then call store(a, acc).
+/// `observer`, when given, sees every pair (neighbour_list.hpp records them).
+template <int D, class Kernel, class Terms, class Store, class Observer = detail::NoObserver>
 void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& kernel, const Terms& terms, Store&& store,
-               Threading threading, Start&& start = {}) {
+               Threading threading, Observer&& observer = {}) {
   const double s2 = kernel.support() * kernel.support();
   const long nc = static_cast<long>(cells.cells());
 #pragma omp parallel for schedule(dynamic, 64) if (threading == Threading::openmp)
@@ -61,30 +177,41 @@ void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& ke
     if (b0 == e0) continue;
     const auto stencil = cells.stencil(static_cast<std::size_t>(r));
     for (auto a = b0; a < e0; ++a) {
-      start(static_cast<std::size_t>(a));
-      Accumulator<D> acc;
+      detail::Gatherer<D, Kernel, Terms, std::remove_reference_t<Observer>> g{f, kernel, terms, observer, s2, a, {}, {}};
+      observer.begin(a);
       for (const auto nb : stencil) {
         if (nb < 0) continue;
         const auto cell = static_cast<std::size_t>(nb);
-        for (auto b = cells.begin(cell); b < cells.end(cell); ++b)
-          detail::visit_pair(f, static_cast<int>(a), static_cast<int>(b), kernel, s2, terms, acc);
-        for (auto b = cells.halo_begin(cell); b < cells.halo_end(cell); ++b)
-          detail::visit_pair(f, static_cast<int>(a), static_cast<int>(b), kernel, s2, terms, acc);
+        g.candidates(cells.begin(cell), cells.end(cell));
+        g.candidates(cells.halo_begin(cell), cells.halo_end(cell));
       }
-      store(static_cast<std::size_t>(a), acc);
+      g.flush();
+      store(static_cast<std::size_t>(a), g.sum.total());
     }
   }
 }
 
-/// Reference: every owned a against every particle b in [0, n_total).
+/// Reference: every owned a against every particle b in [0, n_total), one
+/// pair at a time in index order, with no blocks and no lanes.
 template <int D, class Kernel, class Terms, class Store>
 void reference_pair_loop(std::size_t n_owned, std::size_t n_total, const FieldView<D>& f, const Kernel& kernel,
                          const Terms& terms, Store&& store) {
   const double s2 = kernel.support() * kernel.support();
   for (std::size_t a = 0; a < n_owned; ++a) {
     Accumulator<D> acc;
-    for (std::size_t b = 0; b < n_total; ++b)
-      detail::visit_pair(f, static_cast<int>(a), static_cast<int>(b), kernel, s2, terms, acc);
+    for (std::size_t b = 0; b < n_total; ++b) {
+      PairGeom<D> g;
+      g.r2 = 0.0;
+      for (int d = 0; d < D; ++d) {
+        g.dx[d] = f.x[d][a] - f.x[d][b];
+        g.r2 += g.dx[d] * g.dx[d];
+      }
+      if (g.r2 >= s2) continue;
+      const double r = std::sqrt(g.r2);
+      g.F = kernel.F(r);
+      g.W = Terms::needs_W ? kernel.W(r) : 0.0;
+      terms(f, static_cast<int>(a), static_cast<int>(b), g, acc);
+    }
     store(a, acc);
   }
 }

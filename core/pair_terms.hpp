@@ -24,6 +24,7 @@
 /// approaching pairs (r_ab . v_ab < 0), which is dissipative.
 #pragma once
 
+#include <algorithm>
 #include <tuple>
 
 #include "core/vec.hpp"
@@ -49,6 +50,10 @@ struct PairGeom {
   double W;      // W(r) (only filled when a term needs it)
 };
 
+/// Which Accumulator fields a term writes (its `outputs`), so that the loops
+/// sum only those.
+enum TermOutput : unsigned { kOutAcc = 1u, kOutDrho = 2u, kOutShepard = 4u };
+
 /// What a pass accumulates for particle a.
 template <int D>
 struct Accumulator {
@@ -62,6 +67,7 @@ struct Accumulator {
 template <int D>
 struct PressureEnergyConsistent {
   static constexpr bool needs_W = false;
+  static constexpr unsigned outputs = kOutAcc;
   void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
     const double s = -f.m[b] * (f.p[a] + f.p[b]) / (f.rho[a] * f.rho[b]) * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
@@ -72,6 +78,7 @@ struct PressureEnergyConsistent {
 template <int D>
 struct PressureSymmetric {
   static constexpr bool needs_W = false;
+  static constexpr unsigned outputs = kOutAcc;
   void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
     const double s = -f.m[b] * (f.p[a] / (f.rho[a] * f.rho[a]) + f.p[b] / (f.rho[b] * f.rho[b])) * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
@@ -83,13 +90,16 @@ struct PressureSymmetric {
 template <int D>
 struct ArtificialViscosity {
   static constexpr bool needs_W = false;
+  static constexpr unsigned outputs = kOutAcc;
   double beta;  // beta_av, 0.1 in the paper
   double h;     // smoothing length, m
   double eta2;  // softening eta^2 = 0.01 h^2, m^2
   void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
     double rv = 0.0;
     for (int d = 0; d < D; ++d) rv += g.dx[d] * (f.v[d][a] - f.v[d][b]);
-    const double phi = rv < 0.0 ? h * rv / (g.r2 + eta2) : 0.0;
+    // phi = 0 for separating pairs; written without a branch so that the
+    // loops over pairs vectorise.
+    const double phi = h * std::min(rv, 0.0) / (g.r2 + eta2);
     const double pi_ab = beta * phi * phi / (0.5 * (f.rho[a] + f.rho[b]));
     const double s = -f.m[b] * pi_ab * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
@@ -102,6 +112,7 @@ struct ArtificialViscosity {
 template <int D>
 struct LaminarViscosity {
   static constexpr bool needs_W = false;
+  static constexpr unsigned outputs = kOutAcc;
   double xi;    // 4.96333 (Cleary 1998)
   double mu;    // dynamic viscosity, Pa s
   double eta2;  // m^2
@@ -118,6 +129,7 @@ struct LaminarViscosity {
 template <int D>
 struct Continuity {
   static constexpr bool needs_W = false;
+  static constexpr unsigned outputs = kOutDrho;
   void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
     double rv = 0.0;
     for (int d = 0; d < D; ++d) rv += g.dx[d] * (f.v[d][a] - f.v[d][b]);
@@ -132,6 +144,7 @@ struct Continuity {
 template <int D>
 struct DensityDiffusion {
   static constexpr bool needs_W = false;
+  static constexpr unsigned outputs = kOutDrho;
   double delta;  // 0.1
   double h;
   double c0;
@@ -150,6 +163,7 @@ struct DensityDiffusion {
 template <int D>
 struct ShepardSums {
   static constexpr bool needs_W = true;
+  static constexpr unsigned outputs = kOutShepard;
   void operator()(const FieldView<D>& f, int, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
     acc.num += f.m[b] * g.W;
     acc.den += f.m[b] / f.rho[b] * g.W;
@@ -165,6 +179,7 @@ struct ShepardSums {
 template <int D>
 struct HydrostaticShepardSums {
   static constexpr bool needs_W = true;
+  static constexpr unsigned outputs = kOutShepard;
   double rho0;
   double c0;
   Vec<D> g;
@@ -181,6 +196,7 @@ struct HydrostaticShepardSums {
 template <int D, class... Terms>
 struct TermList {
   static constexpr bool needs_W = (Terms::needs_W || ...);
+  static constexpr unsigned outputs = (Terms::outputs | ...);
   std::tuple<Terms...> terms;
   void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g, Accumulator<D>& acc) const {
     std::apply([&](const auto&... t) { (t(f, a, b, g, acc), ...); }, terms);

@@ -22,6 +22,7 @@ using Pairs = std::set<std::pair<std::uint64_t, std::uint64_t>>;
 // A pair "term" that records (id_a, id_b) for every pair the loop visits.
 struct Recorder {
   static constexpr bool needs_W = false;
+  static constexpr unsigned outputs = kOutAcc;  // writes nothing; the loops add zeros
   const std::uint64_t* id;
   Pairs* out;
   void operator()(const FieldView<2>&, int a, int b, const PairGeom<2>&, Accumulator<2>&) const {
