@@ -4,9 +4,64 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdint>
 #include <sstream>
+#include <unordered_map>
+#include <utility>
 
 namespace reefsph {
+
+namespace {
+
+/// Moves each node in `nodes` along the wall normal (the gradient of the
+/// wall distance, by central differences) out to `min_dist` from the walls,
+/// and keeps it if it is then inside the polygon, at least min_dist from every
+/// wall and at least `spacing` from every particle already in `pos`. Nodes
+/// are taken in order, so the result is deterministic.
+void fill_gaps(const Walls& walls, const std::vector<Vec2>& polygon, const std::vector<Vec2>& nodes, double min_dist,
+               double spacing, double dp, std::vector<Vec2>& pos) {
+  // Particles hashed by cell of side `spacing`: a 3x3 block holds every
+  // particle closer than `spacing`.
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+  auto key = [&](long i, long j) { return (static_cast<std::int64_t>(i) << 32) ^ static_cast<std::int64_t>(j & 0xffffffff); };
+  auto cell = [&](const Vec2& x) {
+    return std::pair<long, long>{static_cast<long>(std::floor(x.x() / spacing)),
+                                 static_cast<long>(std::floor(x.y() / spacing))};
+  };
+  for (std::size_t k = 0; k < pos.size(); ++k) {
+    const auto [i, j] = cell(pos[k]);
+    grid[key(i, j)].push_back(k);
+  }
+  const double eps = 1e-3 * dp;
+  for (Vec2 x : nodes) {
+    for (int iter = 0; iter < 4; ++iter) {
+      const double d0 = walls.distance(x);
+      if (d0 >= min_dist) break;
+      const Vec2 n((walls.distance(x + Vec2(eps, 0.0)) - walls.distance(x - Vec2(eps, 0.0))) / (2 * eps),
+                   (walls.distance(x + Vec2(0.0, eps)) - walls.distance(x - Vec2(0.0, eps))) / (2 * eps));
+      if (n.norm() < 0.5) break;  // on a ridge of the distance field: no single normal
+      x += (min_dist - d0) / n.norm() * n.normalized();
+    }
+    if (walls.distance(x) < min_dist || !point_in_polygon(polygon, x)) continue;
+    const auto [ci, cj] = cell(x);
+    bool room = true;
+    for (long i = ci - 1; i <= ci + 1 && room; ++i)
+      for (long j = cj - 1; j <= cj + 1 && room; ++j) {
+        const auto it = grid.find(key(i, j));
+        if (it == grid.end()) continue;
+        for (const auto k : it->second)
+          if ((pos[k] - x).norm() < spacing) {
+            room = false;
+            break;
+          }
+      }
+    if (!room) continue;
+    grid[key(ci, cj)].push_back(pos.size());
+    pos.push_back(x);
+  }
+}
+
+}  // namespace
 
 ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<std::string>* warnings) {
   const double dp = scene.particles.dp;
@@ -29,14 +84,22 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
         << " m (the region's height is not a multiple of dp = " << dp << " m); gauges read from still_level";
       warnings->push_back(m.str());
     }
+    std::vector<Vec2> too_close;  // lattice nodes inside the water but within min_dist of a wall
     for (long j = 0; j < ny; ++j)
       for (long i = 0; i < nx; ++i) {
         const Vec2 x = lo + dp * Vec2(static_cast<double>(i) + 0.5, static_cast<double>(j) + 0.5);
         if (!point_in_polygon(w.polygon, x)) continue;
-        if (!walls.empty() && walls.distance(x) < min_dist) continue;
+        if (!walls.empty() && walls.distance(x) < min_dist) {
+          too_close.push_back(x);
+          continue;
+        }
         pos.push_back(x);
         surface.push_back(w.surface);
       }
+    if (scene.particles.fill_wall_gaps && min_dist > 0.0) {
+      fill_gaps(walls, w.polygon, too_close, min_dist, 0.75 * dp, dp, pos);
+      surface.resize(pos.size(), w.surface);
+    }
   }
   ParticleSet<2> ps;
   ps.resize(pos.size());

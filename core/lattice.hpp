@@ -1,7 +1,10 @@
 /// \file lattice.hpp
 /// Initial state (DESIGN.md section 1): particles on a square lattice of
 /// spacing dp filling each water polygon, none closer than
-/// min_wall_distance_over_dp * dp to a wall; mass rho0 dp^2 (per unit depth),
+/// min_wall_distance_over_dp * dp to a wall (with fill_wall_gaps, a node too
+/// close to a wall is moved out to that distance along the wall normal where
+/// it then keeps 0.75 dp from every other particle, so that sloping walls
+/// do not leave a gap of lost volume); mass rho0 dp^2 (per unit depth),
 /// hydrostatic pressure p = rho0 g (surface - y) and rho = rho0 + p / c0^2,
 /// the equation of state (10) inverted.
 #pragma once

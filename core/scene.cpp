@@ -35,6 +35,7 @@ ParticleParams ParticleParams::read(Section s) {
   p.dp = s.real("dp", std::nullopt, Range::positive());
   p.h_over_dp = s.real("h_over_dp", 1.25, Range::between(0.5, 3.0));
   p.min_wall_distance_over_dp = s.real("min_wall_distance_over_dp", 0.5, Range::between(0.0, 5.0));
+  p.fill_wall_gaps = s.boolean("fill_wall_gaps", true);
   return p;
 }
 

@@ -38,7 +38,8 @@ struct FluidParams {
 struct ParticleParams {
   double dp = 0.0;                         // lattice spacing, m (required)
   double h_over_dp = 1.25;                 // h = h_over_dp * dp (paper: 2h = 6.25 mm at dp = 2.5 mm)
-  double min_wall_distance_over_dp = 0.5;  // lattice points closer to a wall are dropped
+  double min_wall_distance_over_dp = 0.5;  // lattice points closer to a wall are dropped...
+  bool fill_wall_gaps = true;              // ...or moved out to that distance where there is room
   static ParticleParams read(Section s);
 };
 
