@@ -101,7 +101,8 @@ description = "Artificial reef tank, case A4 by default; preview resolution dp =
 
 [time]
 end = 20.0              # s (10 periods of case A4)
-dt_factor = 0.1         # eq. (11)
+dt_factor = 0.2         # twice eq. (11)'s 0.1 (the paper's rule: --set time.dt_factor=0.1): a standing
+                        # wave at H/dp = 8 decays alike at 0.1 and 0.2 (perf/README.md), at half the cost
 
 [output]
 snapshot_interval = 0.1       # s

@@ -26,3 +26,18 @@ reefsph_test(test_cli)
 add_dependencies(test_cli reefsph)
 reefsph_test(test_hydrostatic)
 reefsph_test(test_dam_break)
+reefsph_test(test_lattice)
+
+# The flat-bed flume, run once per scheme through the command line (CTest
+# fixtures, a few minutes each); test_flat_flume reads their waves.json.
+set(FLUME_RUNS "${CMAKE_CURRENT_BINARY_DIR}/flat-flume")
+foreach(scheme improved conventional)
+  add_test(NAME flat_flume_${scheme}
+           COMMAND reefsph run "${CMAKE_CURRENT_SOURCE_DIR}/scenes/flat-flume.toml"
+                   --set scheme.name=${scheme} --out "${FLUME_RUNS}/${scheme}" --quiet)
+  set_tests_properties(flat_flume_${scheme} PROPERTIES FIXTURES_SETUP flat_flume TIMEOUT 900)
+endforeach()
+add_executable(test_flat_flume test_flat_flume.cpp)
+target_link_libraries(test_flat_flume PRIVATE reefsph_testing nlohmann_json::nlohmann_json)
+target_compile_definitions(test_flat_flume PRIVATE REEFSPH_FLUME_RUNS="${FLUME_RUNS}")
+gtest_discover_tests(test_flat_flume DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED flat_flume)
