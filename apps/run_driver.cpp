@@ -147,7 +147,17 @@ class WaveRecorder {
           t.push_back(times_[k]);
           e.push_back(records_[i][k]);
         }
-      const auto waves = zero_upcrossing(t, e, from);
+      // Ripples smaller than a fifth of the record's rms (7% of the height of
+      // a regular wave) do not split waves.
+      double m = 0.0, m2 = 0.0, k = 0.0;
+      for (std::size_t q = 0; q < t.size(); ++q)
+        if (t[q] >= from) {
+          m += e[q];
+          m2 += e[q] * e[q];
+          k += 1.0;
+        }
+      const double band = k > 0.0 ? 0.2 * std::sqrt(std::max(0.0, m2 / k - (m / k) * (m / k))) : 0.0;
+      const auto waves = zero_upcrossing(t, e, from, band);
       double hs = 0.0, ts = 0.0;
       auto heights = nlohmann::ordered_json::array();
       for (const auto& wv : waves) {
@@ -156,7 +166,7 @@ class WaveRecorder {
         heights.push_back({{"start", wv.start}, {"height", wv.height}, {"period", wv.period}});
       }
       const double n = static_cast<double>(waves.size());
-      nlohmann::ordered_json g = {{"x", x}, {"analysed_from", from}, {"waves", waves.size()}};
+      nlohmann::ordered_json g = {{"x", x}, {"analysed_from", from}, {"crossing_band", band}, {"waves", waves.size()}};
       if (n > 0) {
         g["mean_height"] = hs / n;
         g["mean_period"] = ts / n;

@@ -43,7 +43,8 @@ double TargetWave::ramp(double t) const {
 
 double TargetWave::eta(double t) const { return 0.5 * height * std::sin(omega() * t) * ramp(t); }
 
-std::vector<Wave> zero_upcrossing(const std::vector<double>& t, const std::vector<double>& eta, double t_from) {
+std::vector<Wave> zero_upcrossing(const std::vector<double>& t, const std::vector<double>& eta, double t_from,
+                                  double band) {
   std::vector<Wave> waves;
   const std::size_t n = std::min(t.size(), eta.size());
   double mean = 0.0, count = 0.0;
@@ -56,13 +57,16 @@ std::vector<Wave> zero_upcrossing(const std::vector<double>& t, const std::vecto
   mean /= count;
   double open = -1.0, hi = -INFINITY, lo = INFINITY;
   bool have_open = false;
+  bool armed = band <= 0.0 || eta[0] - mean < -band;
   for (std::size_t i = 1; i < n; ++i) {
     const double a = eta[i - 1] - mean, b = eta[i] - mean;
     if (have_open) {
       hi = std::max(hi, b);
       lo = std::min(lo, b);
     }
-    if (a < 0.0 && b >= 0.0) {
+    if (b < -band) armed = true;
+    if (a < 0.0 && b >= 0.0 && armed) {
+      if (band > 0.0) armed = false;
       const double tc = t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a);
       if (have_open && open >= t_from) waves.push_back({open, hi - lo, tc - open});
       have_open = true;

@@ -39,7 +39,11 @@ struct Wave {
 /// Zero up-crossing analysis of eta(t) (uniformly or non-uniformly sampled),
 /// about the mean of the samples with t >= t_from; crossing times are
 /// interpolated linearly. Only waves that start at or after t_from count.
-std::vector<Wave> zero_upcrossing(const std::vector<double>& t, const std::vector<double>& eta, double t_from);
+/// With a band > 0, an up-crossing counts only after the signal has been
+/// below -band since the last one, so ripples smaller than the band (noise
+/// riding on a trough or a crest) do not split a wave in two.
+std::vector<Wave> zero_upcrossing(const std::vector<double>& t, const std::vector<double>& eta, double t_from,
+                                  double band = 0.0);
 
 /// Incident and reflected waves from two gauges (Goda & Suzuki 1976) at one
 /// frequency: the complex amplitudes Z_j of the records at omega, over

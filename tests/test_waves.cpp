@@ -78,6 +78,35 @@ TEST(Waves, ZeroUpcrossingRecoversHeightAndPeriod) {
   for (const auto& w : zero_upcrossing(t, flat, 0.0)) EXPECT_EQ(w.height, 0.0);
 }
 
+TEST(Waves, ZeroUpcrossingBandIgnoresRipples) {
+  // The same kind of wave with a ripple of 0.15 H at 11 times its frequency,
+  // falling where the wave rises (its slope there is 1.7 times the wave's):
+  // the ripple crosses the mean several times around every zero up-crossing,
+  // so the plain analysis splits the waves; a band of 0.1 H (bigger than the
+  // ripple's 0.075 H amplitude) recovers one wave per period. Periods: the
+  // ripple is phase-locked (11 cycles per period), so it moves every
+  // crossing alike and the periods stay T to the sampling (dt/T = 0.6%); 2%.
+  const double H = 0.05, T = 1.7, dt = 0.01;
+  std::vector<double> t, eta;
+  for (int i = 0; i < 3000; ++i) {
+    t.push_back(i * dt);
+    const double ph = 2 * std::numbers::pi * t.back() / T;
+    eta.push_back(0.5 * H * std::sin(ph) - 0.075 * H * std::sin(11 * ph));
+  }
+  const auto plain = zero_upcrossing(t, eta, 3.0);
+  const auto banded = zero_upcrossing(t, eta, 3.0, 0.1 * H);
+  const double whole = std::floor((t.back() - 3.0) / T);
+  EXPECT_GT(plain.size(), whole + 2);  // the ripple splits waves without the band
+  ASSERT_GE(banded.size(), whole - 1);
+  EXPECT_LE(banded.size(), whole);
+  for (const auto& w : banded) {
+    EXPECT_NEAR(w.period, T, 0.02 * T);
+    // Crest to trough: the wave's H plus up to twice the ripple's amplitude.
+    EXPECT_GT(w.height, 0.95 * H);
+    EXPECT_LT(w.height, 1.15 * H + 1e-12);
+  }
+}
+
 TEST(Waves, TwoGaugeReflectionSeparatesIncidentAndReflected) {
   // Incident 0.03 m amplitude, reflected 0.006 m (Kr = 0.2) with a phase, on
   // two gauges 0.8 m apart, T = 2 s in 0.35 m of water, sampled at 50 Hz.
