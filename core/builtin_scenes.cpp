@@ -115,7 +115,9 @@ g = 9.81        # m/s^2
 
 [particles]
 dp = 0.01               # m (paper: 0.0025)
-h_over_dp = 1.25
+h_over_dp = 1.5         # the paper's 2h = 6.25 mm at dp = 2.5 mm is 1.25; at H/dp = 8 a wave
+                        # loses 21% of its height per wavelength with 1.25 and 13% with 1.5
+                        # (perf/README.md, flat-bed flume)
 
 [scheme]
 name = "improved"
@@ -200,7 +202,7 @@ g = 9.81
 
 [particles]
 dp = 0.007              # m: H/dp = 8.6 for the 0.06 m wave; 50 rows over the depth
-h_over_dp = 1.25
+h_over_dp = 1.5         # as the reef tank
 
 [scheme]
 name = "improved"
