@@ -241,6 +241,29 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
   const auto run_json = opt.out / "run.json";
   write_atomically(run_json, run.dump(2) + "\n");
 
+  if (scene.settle.enabled) {
+    // Before t = 0: the lattice comes to rest, then the gauges are zeroed.
+    const auto ts = Clock::now();
+    long settle_steps = 0;
+    try {
+      settle_steps = sim.settle();
+    } catch (const InstabilityError& e) {
+      run["status"] = "unstable";
+      run["message"] = std::string("while settling: ") + e.what();
+      run["finished"] = utc_now();
+      write_atomically(run_json, run.dump(2) + "\n");
+      std::cerr << "reefsph: " << run["message"].get<std::string>() << "\n";
+      return kUnstable;
+    }
+    nlohmann::ordered_json zeros = nlohmann::ordered_json::object();
+    const auto& z = sim.state().gauge_zero;
+    for (std::size_t i = 0; i < z.size(); ++i) zeros[scene.gauges.points[i].name] = z[i];
+    run["settle"] = {{"steps", settle_steps},
+                     {"wall_seconds", std::chrono::duration<double>(Clock::now() - ts).count()},
+                     {"gauge_zero", zeros},
+                     {"eta0_zero", sim.state().eta0_zero}};
+    write_atomically(run_json, run.dump(2) + "\n");
+  }
   DiagnosticsCsv diag(opt.out / "diagnostics.csv");
   WaveRecorder waves(opt.out, scene, sim.has_wave_maker());
   SnapshotWriter snaps(opt.out);

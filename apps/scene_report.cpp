@@ -57,6 +57,8 @@ nlohmann::ordered_json scene_parameters(const Scene& s) {
                  {"absorbing", s.wave.absorbing}};
   if (s.damping.enabled)
     j["damping"] = {{"x_start", s.damping.x_start}, {"x_end", s.damping.x_end}, {"rate", s.damping.rate}};
+  if (s.settle.enabled)
+    j["settle"] = {{"time", s.settle.time}, {"rate", s.settle.rate}, {"zero_gauges", s.settle.zero_gauges}};
   auto gauges = nlohmann::ordered_json::array();
   for (const auto& g : s.gauges.points) {
     nlohmann::ordered_json point = {{"name", g.name}, {"x", g.x}};

@@ -153,6 +153,14 @@ paddle = "paddle"
 ramp_periods = 2.0
 drift_periods = 10.0
 
+# Before t = 0 the lattice settles (water fills the gaps along the slopes, the
+# thin layer over the crown finds its level) and the gauges are zeroed on the
+# settled water: without it the tank at rest read up to 0.8 dp, with it the
+# named gauges stay within dp/4 (perf/README.md, "Reef tank at rest").
+[settle]
+time = 6.0              # s
+rate = 1.0              # 1/s
+
 [gauges]
 interval = 0.02         # s
 array_spacing = 0.1     # m: gauges "x=0.100" ... for the wave height profile H(x)

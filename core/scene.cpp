@@ -148,6 +148,16 @@ DampingParams DampingParams::read(Section s) {
   return p;
 }
 
+SettleParams SettleParams::read(Section s) {
+  SettleParams p;
+  if (!s.present()) return p;
+  p.enabled = true;
+  p.time = s.real("time", std::nullopt, Range::positive());
+  p.rate = s.real("rate", 10.0, Range::positive());
+  p.zero_gauges = s.boolean("zero_gauges", true);
+  return p;
+}
+
 GaugeParams GaugeParams::read(Section s, double default_interval, double default_level, bool has_wave_maker) {
   GaugeParams p;
   p.interval = s.real("interval", default_interval, Range::positive());
@@ -233,6 +243,7 @@ Scene read_scene(Config& cfg) {
     if (!found) root.table("wave").fail("paddle", "names no [[walls.line]] of this scene");
   }
   sc.damping = DampingParams::read(root.table("damping"));
+  sc.settle = SettleParams::read(root.table("settle"));
   sc.gauges = GaugeParams::read(root.table("gauges"), sc.time.end / 1000.0, sc.water.front().surface, sc.wave.enabled);
   sc.run = RunParams::read(root.table("run"));
   cfg.check_all_used();

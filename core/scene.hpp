@@ -114,6 +114,15 @@ struct DampingParams {
   static DampingParams read(Section s);
 };
 
+/// [settle]: let the initial lattice come to rest before t = 0.
+struct SettleParams {
+  bool enabled = false;
+  double time = 0.0;         // s of settling, with the paddle held still
+  double rate = 0.0;         // 1/s: velocities relaxed as v <- v / (1 + dt rate) everywhere
+  bool zero_gauges = true;   // then read every gauge (and eta_0) as still water
+  static SettleParams read(Section s);
+};
+
 /// [gauges]
 struct GaugePoint {
   std::string name;          // column name in gauges.csv
@@ -150,6 +159,7 @@ struct Scene {
   LimitParams limits;
   WaveParams wave;
   DampingParams damping;
+  SettleParams settle;
   GaugeParams gauges;
   RunParams run;
 

@@ -67,7 +67,7 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
 void Simulation::drive_paddle() {
   auto& pd = state_.paddle;
   const auto& w = scene_.wave;
-  const double eta0 = elevation_at(eta0_position());
+  const double eta0 = elevation_at(eta0_position()) - state_.eta0_zero;
   pd.eta_0 = std::isfinite(eta0) ? eta0 : 0.0;
   pd.eta_d = target_.eta(state_.time);
   const double drive = w.absorbing ? 2.0 * pd.eta_d - pd.eta_0 : pd.eta_d;
@@ -89,8 +89,48 @@ double Simulation::eta0_position() const {
 void Simulation::gauge_elevations(std::vector<double>& out) const {
   const auto& points = scene_.gauges.points;
   out.resize(points.size());
-  for (std::size_t i = 0; i < out.size(); ++i)
+  for (std::size_t i = 0; i < out.size(); ++i) {
     out[i] = elevation_at(points[i].on_paddle && has_wave_maker() ? eta0_position() : points[i].x);
+    if (i < state_.gauge_zero.size()) out[i] -= state_.gauge_zero[i];
+  }
+}
+
+long Simulation::settle() {
+  const auto& st = scene_.settle;
+  if (!st.enabled) return 0;
+  settling_ = true;
+  long steps = 0;
+  auto& ps = state_.particles;
+  while (state_.time < st.time - 0.5 * dt_) {
+    step();
+    const double f = 1.0 / (1.0 + dt_ * st.rate);
+    const long n = static_cast<long>(ps.owned());
+    auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1);
+#pragma omp parallel for schedule(static) if (threading_ == Threading::openmp)
+    for (long li = 0; li < n; ++li) {
+      const auto i = static_cast<std::size_t>(li);
+      vx[i] *= f;
+      vy[i] *= f;
+      hx[i] *= f;
+      hy[i] *= f;
+    }
+    ++steps;
+  }
+  settling_ = false;
+  if (st.zero_gauges) {
+    state_.gauge_zero.assign(scene_.gauges.points.size(), 0.0);
+    std::vector<double> eta;
+    gauge_elevations(eta);
+    for (std::size_t i = 0; i < eta.size(); ++i) state_.gauge_zero[i] = std::isfinite(eta[i]) ? eta[i] : 0.0;
+    if (has_wave_maker()) {
+      const double e = elevation_at(eta0_position());
+      state_.eta0_zero = std::isfinite(e) ? e : 0.0;
+    }
+  }
+  state_.time = 0.0;
+  state_.step = 0;
+  state_.paddle = PaddleState{};
+  return steps;
 }
 
 void Simulation::damp() {
@@ -120,7 +160,7 @@ void Simulation::damp() {
 void Simulation::step() {
   domain_.exchange(state_.particles);
   cells_.build(state_.particles);
-  if (paddle_line_ >= 0) drive_paddle();
+  if (paddle_line_ >= 0 && !settling_) drive_paddle();
   StepContext ctx{state_,
                   cells_,
                   walls_,
@@ -132,7 +172,7 @@ void Simulation::step() {
                   Vec2(0.0, -scene_.fluid.g)};
   scheme_->step(ctx);
   if (scene_.damping.enabled) damp();
-  if (paddle_line_ >= 0) state_.paddle.x += dt_ * state_.paddle.v;
+  if (paddle_line_ >= 0 && !settling_) state_.paddle.x += dt_ * state_.paddle.v;
   state_.time += dt_;
   ++state_.step;
   lost_since_check_ += ctx.lost;

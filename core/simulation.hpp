@@ -45,6 +45,11 @@ class Simulation {
 
   /// One time step; throws InstabilityError when a check fails.
   void step();
+  /// The [settle] phase, when the scene has one: steps with the paddle held
+  /// still and every velocity relaxed, for settle.time; then (zero_gauges)
+  /// the gauges' and eta_0's readings become their zeros, and time, step and
+  /// the paddle state start again from 0. Returns the steps taken.
+  long settle();
   /// Check NaN, density, speed, domain and wall loss; throws InstabilityError.
   void check_health();
 
@@ -104,6 +109,7 @@ class Simulation {
   TargetWave target_;
   double wave_K_ = 0.0, wave_A_ = 0.0;
   long lost_since_check_ = 0;
+  bool settling_ = false;
   std::vector<std::string> warnings_;
 };
 

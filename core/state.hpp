@@ -4,6 +4,8 @@
 /// derived from it and the scene.
 #pragma once
 
+#include <vector>
+
 #include "core/particles.hpp"
 
 namespace reefsph {
@@ -22,6 +24,11 @@ struct SimState {
   double time = 0.0;         // s
   long step = 0;
   PaddleState paddle;
+  /// Still-water readings subtracted from the gauges (scene order) and from
+  /// eta_0: zero unless [settle] zeroed them, as gauges are zeroed in a lab
+  /// flume at rest before a test, m.
+  std::vector<double> gauge_zero;
+  double eta0_zero = 0.0;
 };
 
 }  // namespace reefsph

@@ -27,6 +27,7 @@ add_dependencies(test_cli reefsph)
 reefsph_test(test_hydrostatic)
 reefsph_test(test_dam_break)
 reefsph_test(test_lattice)
+reefsph_test(test_reef_tank)
 
 # The flat-bed flume, run once per scheme through the command line (CTest
 # fixtures, a few minutes each); test_flat_flume reads their waves.json.
