@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <unordered_map>
 #include <utility>
@@ -23,7 +23,9 @@ void fill_gaps(const Walls& walls, const std::vector<Vec2>& polygon, const std::
   // Particles hashed by cell of side `spacing`: a 3x3 block holds every
   // particle closer than `spacing`.
   std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
-  auto key = [&](long i, long j) { return (static_cast<std::int64_t>(i) << 32) ^ static_cast<std::int64_t>(j & 0xffffffff); };
+  auto key = [&](long i, long j) {
+    return (static_cast<std::int64_t>(i) << 32) ^ static_cast<std::int64_t>(j & 0xffffffff);
+  };
   auto cell = [&](const Vec2& x) {
     return std::pair<long, long>{static_cast<long>(std::floor(x.x() / spacing)),
                                  static_cast<long>(std::floor(x.y() / spacing))};

@@ -94,8 +94,8 @@ class Summer {
   }
 
  private:
-  static constexpr int kOutputs = (writes<Terms>(kOutAcc) ? D : 0) + (writes<Terms>(kOutDrho) ? 1 : 0) +
-                                  (writes<Terms>(kOutShepard) ? 2 : 0);
+  static constexpr int kOutputs =
+      (writes<Terms>(kOutAcc) ? D : 0) + (writes<Terms>(kOutDrho) ? 1 : 0) + (writes<Terms>(kOutShepard) ? 2 : 0);
   static_assert(kOutputs > 0, "a term list must write something");
   static_assert(kLanes == 4, "total() combines four lanes");
   double lane_[kOutputs][kLanes] = {};
@@ -177,7 +177,8 @@ void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& ke
     if (b0 == e0) continue;
     const auto stencil = cells.stencil(static_cast<std::size_t>(r));
     for (auto a = b0; a < e0; ++a) {
-      detail::Gatherer<D, Kernel, Terms, std::remove_reference_t<Observer>> g{f, kernel, terms, observer, s2, a, {}, {}};
+      detail::Gatherer<D, Kernel, Terms, std::remove_reference_t<Observer>> g{f,  kernel, terms, observer,
+                                                                              s2, a,      {},    {}};
       observer.begin(a);
       for (const auto nb : stencil) {
         if (nb < 0) continue;

@@ -117,24 +117,24 @@ struct DampingParams {
 /// [settle]: let the initial lattice come to rest before t = 0.
 struct SettleParams {
   bool enabled = false;
-  double time = 0.0;         // s of settling, with the paddle held still
-  double rate = 0.0;         // 1/s: velocities relaxed as v <- v / (1 + dt rate) everywhere
-  bool zero_gauges = true;   // then read every gauge (and eta_0) as still water
+  double time = 0.0;        // s of settling, with the paddle held still
+  double rate = 0.0;        // 1/s: velocities relaxed as v <- v / (1 + dt rate) everywhere
+  bool zero_gauges = true;  // then read every gauge (and eta_0) as still water
   static SettleParams read(Section s);
 };
 
 /// [gauges]
 struct GaugePoint {
-  std::string name;          // column name in gauges.csv
-  double x = 0.0;            // m, scene position
-  bool on_paddle = false;    // moves with the paddle: reads where eta_0 is read
+  std::string name;        // column name in gauges.csv
+  double x = 0.0;          // m, scene position
+  bool on_paddle = false;  // moves with the paddle: reads where eta_0 is read
 };
 
 struct GaugeParams {
-  double interval = 0.0;                               // s between rows of gauges.csv (and paddle.csv)
-  double still_level = 0.0;                            // still-water level, m (default: first water region's surface)
-  std::vector<GaugePoint> points;                      // [[gauges.point]] in order, then the array
-  std::vector<std::string> reflection_pair;            // two gauge names for the two-gauge reflection analysis
+  double interval = 0.0;                     // s between rows of gauges.csv (and paddle.csv)
+  double still_level = 0.0;                  // still-water level, m (default: first water region's surface)
+  std::vector<GaugePoint> points;            // [[gauges.point]] in order, then the array
+  std::vector<std::string> reflection_pair;  // two gauge names for the two-gauge reflection analysis
   static GaugeParams read(Section s, double default_interval, double default_level, bool has_wave_maker);
 };
 

@@ -111,7 +111,8 @@ TEST(Config, BuiltinScenesAreValid) {
 }
 
 TEST(Config, OnPaddleGaugeNeedsAWaveMaker) {
-  const std::string e = error_of(std::string(kMinimal) + "[[gauges.point]]\nname = \"W1\"\nx = 0.0\non_paddle = true\n");
+  const std::string e =
+      error_of(std::string(kMinimal) + "[[gauges.point]]\nname = \"W1\"\nx = 0.0\non_paddle = true\n");
   EXPECT_NE(e.find("gauges.point[0].on_paddle"), std::string::npos) << e;
   EXPECT_NE(e.find("wave maker"), std::string::npos) << e;
 }

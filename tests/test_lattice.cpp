@@ -56,8 +56,8 @@ Fill fill(const std::string& scene, bool gaps) {
     double closest = 1e300;
     for (std::size_t k = 0; k < order.size(); ++k)
       for (std::size_t l = k + 1; l < order.size() && ps.x(0)[order[l]] - ps.x(0)[order[k]] < dp; ++l)
-        closest = std::min(closest, std::hypot(ps.x(0)[order[l]] - ps.x(0)[order[k]],
-                                               ps.x(1)[order[l]] - ps.x(1)[order[k]]));
+        closest =
+            std::min(closest, std::hypot(ps.x(0)[order[l]] - ps.x(0)[order[k]], ps.x(1)[order[l]] - ps.x(1)[order[k]]));
     EXPECT_GE(closest, 0.75 * dp * (1 - 1e-9)) << scene;
   }
   return {ps.size(), deficit};
