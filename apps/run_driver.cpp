@@ -244,6 +244,9 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
   if (scene.settle.enabled) {
     // Before t = 0: the lattice comes to rest, then the gauges are zeroed.
     const auto ts = Clock::now();
+    if (!opt.quiet)
+      std::cerr << "reefsph: settling for " << scene.settle.time << " s of simulated time before t = 0 ("
+                << std::lround(scene.settle.time / sim.dt()) << " steps)\n";
     long settle_steps = 0;
     try {
       settle_steps = sim.settle();
