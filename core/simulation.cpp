@@ -100,20 +100,10 @@ long Simulation::settle() {
   if (!st.enabled) return 0;
   settling_ = true;
   long steps = 0;
-  auto& ps = state_.particles;
   while (state_.time < st.time - 0.5 * dt_) {
     step();
     const double f = 1.0 / (1.0 + dt_ * st.rate);
-    const long n = static_cast<long>(ps.owned());
-    auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1);
-#pragma omp parallel for schedule(static) if (threading_ == Threading::openmp)
-    for (long li = 0; li < n; ++li) {
-      const auto i = static_cast<std::size_t>(li);
-      vx[i] *= f;
-      vy[i] *= f;
-      hx[i] *= f;
-      hy[i] *= f;
-    }
+    relax_velocities([f](std::size_t) { return f; });
     ++steps;
   }
   settling_ = false;
@@ -136,25 +126,15 @@ long Simulation::settle() {
 void Simulation::damp() {
   // v <- v / (1 + dt lambda(x)), lambda = rate ((x - x0)/(x1 - x0))^2 capped
   // at rate: unconditionally stable, and smooth at the zone's start so the
-  // zone itself reflects little. Applied to the integration velocities of
-  // both schemes (v, and the leap-frog half-step velocity).
-  auto& ps = state_.particles;
+  // zone itself reflects little.
   const auto& d = scene_.damping;
   const double inv_len = 1.0 / (d.x_end - d.x_start);
-  const long n = static_cast<long>(ps.owned());
-  auto x = ps.x(0);
-  auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1);
-#pragma omp parallel for schedule(static) if (threading_ == Threading::openmp)
-  for (long li = 0; li < n; ++li) {
-    const auto i = static_cast<std::size_t>(li);
-    if (x[i] <= d.x_start) continue;
+  const auto x = state_.particles.x(0);
+  relax_velocities([&](std::size_t i) {
+    if (x[i] <= d.x_start) return 1.0;
     const double s = std::min(1.0, (x[i] - d.x_start) * inv_len);
-    const double f = 1.0 / (1.0 + dt_ * d.rate * s * s);
-    vx[i] *= f;
-    vy[i] *= f;
-    hx[i] *= f;
-    hy[i] *= f;
-  }
+    return 1.0 / (1.0 + dt_ * d.rate * s * s);
+  });
 }
 
 void Simulation::step() {

@@ -100,6 +100,25 @@ class Simulation {
   void drive_paddle();
   /// The [damping] zone.
   void damp();
+  /// v <- factor(i) v for every owned particle i, on the integration
+  /// velocities of both schemes (v, and the leap-frog half-step velocity);
+  /// a factor of 1 leaves a particle exactly as it was. Serves the damping
+  /// zone and the settling phase.
+  template <class Factor>
+  void relax_velocities(Factor&& factor) {
+    auto& ps = state_.particles;
+    const long n = static_cast<long>(ps.owned());
+    auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1);
+#pragma omp parallel for schedule(static) if (threading_ == Threading::openmp)
+    for (long li = 0; li < n; ++li) {
+      const auto i = static_cast<std::size_t>(li);
+      const double f = factor(i);
+      vx[i] *= f;
+      vy[i] *= f;
+      hx[i] *= f;
+      hy[i] *= f;
+    }
+  }
 
   double dt_ = 0.0;
   Vec2 box_lo_, box_hi_;
