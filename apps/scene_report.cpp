@@ -23,7 +23,8 @@ nlohmann::ordered_json scene_parameters(const Scene& s) {
   j["fluid"] = {{"rho0", s.fluid.rho0}, {"c0", s.fluid.c0}, {"g", s.fluid.g}};
   j["particles"] = {{"dp", s.particles.dp},
                     {"h_over_dp", s.particles.h_over_dp},
-                    {"min_wall_distance_over_dp", s.particles.min_wall_distance_over_dp}};
+                    {"min_wall_distance_over_dp", s.particles.min_wall_distance_over_dp},
+                    {"fill_wall_gaps", s.particles.fill_wall_gaps}};
   j["scheme"] = {{"name", s.scheme.name},
                  {"shepard_interval", s.scheme.shepard_interval},
                  {"shepard_correction", s.scheme.shepard_correction},
