@@ -156,6 +156,8 @@ class CellList {
     return rank_of(c);
   }
   std::size_t cells() const { return grid_.cells(); }
+  /// Cell coordinates of the cell with Morton rank r.
+  std::array<int, D> cell_coords(std::size_t r) const { return grid_.coords(linear_of_rank_[r]); }
   /// Owned particles of the cell with Morton rank r: [begin(r), end(r)).
   std::uint32_t begin(std::size_t r) const { return owned_start_[r]; }
   std::uint32_t end(std::size_t r) const { return owned_start_[r + 1]; }

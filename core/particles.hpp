@@ -15,6 +15,7 @@
 #include <array>
 #include <cassert>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -84,6 +85,23 @@ class ParticleSet {
   std::span<double> work() { return col(kWork); }
   std::span<std::uint64_t> id() { return id_; }
   std::span<const std::uint64_t> id() const { return id_; }
+
+  /// One particle as kPacked doubles: every column, then the id's bits.
+  static constexpr int kPacked = kNumColumns + 1;
+  static_assert(sizeof(std::uint64_t) == sizeof(double));
+  void pack(std::size_t i, double* out) const {
+    for (int c = 0; c < kNumColumns; ++c) out[c] = cols_[c][i];
+    std::memcpy(out + kNumColumns, &id_[i], sizeof(double));
+  }
+  void unpack(std::size_t i, const double* in) {
+    for (int c = 0; c < kNumColumns; ++c) cols_[c][i] = in[c];
+    std::memcpy(&id_[i], in + kNumColumns, sizeof(double));
+  }
+  /// Copy particle `from` over particle `to`.
+  void copy(std::size_t from, std::size_t to) {
+    for (auto& c : cols_) c[to] = c[from];
+    id_[to] = id_[from];
+  }
 
   /// Reorder every column: new[i] = old[perm[i]]. perm must be a permutation
   /// of [0, size()). Uses preallocated scratch; allocates nothing.

@@ -208,6 +208,14 @@ RunParams RunParams::read(Section s) {
   return p;
 }
 
+ParallelParams ParallelParams::read(Section s) {
+  ParallelParams p;
+  p.rebalance_interval = s.integer("rebalance_interval", 100, {0.0, 1e9, false, false});
+  p.rebalance_tolerance = s.real("rebalance_tolerance", 1.03, {1.0, 1e9, false, false});
+  p.initial = s.text("initial", "balanced", {"balanced", "equal-width"});
+  return p;
+}
+
 double Scene::dt() const {
   const double h_ = h();
   const double sound = h_ / fluid.c0;
@@ -246,6 +254,7 @@ Scene read_scene(Config& cfg) {
   sc.settle = SettleParams::read(root.table("settle"));
   sc.gauges = GaugeParams::read(root.table("gauges"), sc.time.end / 1000.0, sc.water.front().surface, sc.wave.enabled);
   sc.run = RunParams::read(root.table("run"));
+  sc.parallel = ParallelParams::read(root.table("parallel"));
   cfg.check_all_used();
   return sc;
 }

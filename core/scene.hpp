@@ -144,6 +144,14 @@ struct RunParams {
   static RunParams read(Section s);
 };
 
+/// [parallel]: the slab decomposition (used when run under mpirun).
+struct ParallelParams {
+  long rebalance_interval = 100;      // steps between load-balance checks; 0 = never
+  double rebalance_tolerance = 1.03;  // move slab boundaries when max/mean owned particles exceeds this
+  std::string initial = "balanced";   // first slabs: "balanced" (equal particles) | "equal-width" (equal columns)
+  static ParallelParams read(Section s);
+};
+
 struct Scene {
   std::string name;
   std::string description;
@@ -162,6 +170,7 @@ struct Scene {
   SettleParams settle;
   GaugeParams gauges;
   RunParams run;
+  ParallelParams parallel;
 
   double h() const { return particles.h_over_dp * particles.dp; }
   double layer_width() const { return walls.layer_width_over_dp * particles.dp; }

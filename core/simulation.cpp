@@ -1,6 +1,7 @@
 /// \file simulation.cpp
 #include "core/simulation.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -55,13 +56,38 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
   }
   const double cell = 2.0 * scene_.h();  // kernel support
   const Vec2 lo = box_lo_ - Vec2::Constant(cell), hi = box_hi_ + Vec2::Constant(cell);
-  cells_.setup(Grid<2>::cover(lo, hi, cell), state_.particles.size());
+  const auto grid = Grid<2>::cover(lo, hi, cell);
+  if (grid.n[0] < domain_.ranks())
+    throw InputError(scene_.source + ": particles.dp = " + std::to_string(scene_.particles.dp) + ": the domain is " +
+                     std::to_string(grid.n[0]) + " cell columns (2h = " + std::to_string(cell) +
+                     " m) wide, too few for " + std::to_string(domain_.ranks()) +
+                     " MPI ranks (each needs one); use fewer ranks");
+  const std::size_t global_n = state_.particles.size();
+  cells_.setup(grid, global_n);
   walls_.bind(cells_);
-  state_.particles.reserve(state_.particles.size() + state_.particles.size() / 4 + 64);
+  domain_.decompose(grid, state_.particles);
+  // Room for growth by imbalance and for a halo of two cell columns.
+  const std::size_t local_n = state_.particles.size();
+  const std::size_t column_n = 2 * global_n / static_cast<std::size_t>(grid.n[0]) + 64;
+  state_.particles.reserve(local_n + local_n / 4 + 2 * column_n + 64);
   cells_.reserve(state_.particles.capacity());
+  column_sums_.assign(static_cast<std::size_t>(grid.n[0]) * kDiagnosticSums, 0.0);
   // Sort once so that the initial state is already in cell order.
+  redistribute();
+}
+
+void Simulation::redistribute() {
   domain_.exchange(state_.particles);
   cells_.build(state_.particles);
+  domain_.reordered(cells_.last_permutation());
+  halo_current_ = true;
+}
+
+void Simulation::refresh_positions_halo() {
+  if (halo_current_) return;
+  static constexpr std::array<int, 3> fields{ParticleSet<2>::kX, ParticleSet<2>::kX + 1, ParticleSet<2>::kRho};
+  domain_.refresh_halo(state_.particles, fields);
+  halo_current_ = true;
 }
 
 void Simulation::drive_paddle() {
@@ -78,21 +104,30 @@ void Simulation::drive_paddle() {
   walls_.move(static_cast<std::size_t>(paddle_line_), Vec2(pd.x, 0.0));
 }
 
-double Simulation::elevation_at(double x) const {
+double Simulation::local_elevation(double x) const {
+  if (!domain_.owns_column(cells_.grid().coord(0, x))) return 0.0;
   return surface_height(state_.particles, cells_, gauge_kernel_, x) - scene_.gauges.still_level;
+}
+
+double Simulation::elevation_at(double x) {
+  refresh_positions_halo();
+  return domain_.sum(local_elevation(x));
 }
 
 double Simulation::eta0_position() const {
   return paddle_x0_ + state_.paddle.x + scene_.wave.eta0_offset_over_dp * scene_.particles.dp;
 }
 
-void Simulation::gauge_elevations(std::vector<double>& out) const {
+void Simulation::gauge_elevations(std::vector<double>& out) {
+  refresh_positions_halo();
   const auto& points = scene_.gauges.points;
   out.resize(points.size());
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    out[i] = elevation_at(points[i].on_paddle && has_wave_maker() ? eta0_position() : points[i].x);
-    if (i < state_.gauge_zero.size()) out[i] -= state_.gauge_zero[i];
-  }
+  // Each gauge is read by the rank that owns its cell column (it holds the
+  // columns on either side as owned or halo), the others add 0.
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = local_elevation(points[i].on_paddle && has_wave_maker() ? eta0_position() : points[i].x);
+  domain_.sum(out);
+  for (std::size_t i = 0; i < out.size() && i < state_.gauge_zero.size(); ++i) out[i] -= state_.gauge_zero[i];
 }
 
 long Simulation::settle() {
@@ -138,8 +173,9 @@ void Simulation::damp() {
 }
 
 void Simulation::step() {
-  domain_.exchange(state_.particles);
-  cells_.build(state_.particles);
+  const long every = scene_.parallel.rebalance_interval;
+  if (every > 0 && state_.step > 0 && state_.step % every == 0) domain_.rebalance(state_.particles, state_.step);
+  redistribute();
   if (paddle_line_ >= 0 && !settling_) drive_paddle();
   StepContext ctx{state_,
                   cells_,
@@ -153,6 +189,7 @@ void Simulation::step() {
   scheme_->step(ctx);
   if (scene_.damping.enabled) damp();
   if (paddle_line_ >= 0 && !settling_) state_.paddle.x += dt_ * state_.paddle.v;
+  halo_current_ = false;  // owned particles moved
   state_.time += dt_;
   ++state_.step;
   lost_since_check_ += ctx.lost;
@@ -193,7 +230,7 @@ void Simulation::check_health() {
   lost_since_check_ = 0;
   if (global_bad > 0) {
     std::ostringstream msg;
-    msg << "instability at step " << state_.step << ", t = " << state_.time << " s: " << why.str();
+    msg << "instability at step " << state_.step << ", t = " << state_.time << " s: " << domain_.first_text(why.str());
     throw InstabilityError(msg.str());
   }
 }
@@ -204,25 +241,39 @@ Diagnostics Simulation::diagnostics() {
   Diagnostics d;
   d.time = state_.time;
   d.step = state_.step;
-  double mass = 0, px = 0, py = 0, ke = 0, pe = 0, ie = 0, we = 0, vmax = 0, derr = 0;
-  for (std::size_t i = 0; i < ps.owned(); ++i) {
-    const double m = ps.m()[i], u = ps.v(0)[i], w = ps.v(1)[i], r = ps.rho()[i];
-    mass += m;
-    px += m * u;
-    py += m * w;
-    ke += 0.5 * m * (u * u + w * w);
-    pe += m * g * ps.x(1)[i];
-    ie += m * c2 * (std::log(r / rho0) + rho0 / r - 1.0);
-    if (!walls_.empty()) we += m * walls_.contact_all(Vec2(ps.x(0)[i], ps.x(1)[i])).energy;
-    vmax = std::max(vmax, std::hypot(u, w));
-    derr = std::max(derr, std::abs(r - rho0) / rho0);
+  // Sums by cell column: each column's particles are added in storage order
+  // (cell, then id: the same on every decomposition), the columns then in
+  // column order, so the totals are the same bits on any rank count.
+  std::fill(column_sums_.begin(), column_sums_.end(), 0.0);
+  double vmax = 0, derr = 0;
+  const auto& grid = cells_.grid();
+  for (std::size_t r = 0; r < cells_.cells(); ++r) {
+    if (cells_.begin(r) == cells_.end(r)) continue;
+    double* acc = column_sums_.data() + static_cast<std::size_t>(cells_.cell_coords(r)[0]) * kDiagnosticSums;
+    for (auto i = cells_.begin(r); i < cells_.end(r); ++i) {
+      const double m = ps.m()[i], u = ps.v(0)[i], w = ps.v(1)[i], rho = ps.rho()[i];
+      acc[0] += m;
+      acc[1] += m * u;
+      acc[2] += m * w;
+      acc[3] += 0.5 * m * (u * u + w * w);
+      acc[4] += m * g * ps.x(1)[i];
+      acc[5] += m * c2 * (std::log(rho / rho0) + rho0 / rho - 1.0);
+      if (!walls_.empty()) acc[6] += m * walls_.contact_all(Vec2(ps.x(0)[i], ps.x(1)[i])).energy;
+      vmax = std::max(vmax, std::hypot(u, w));
+      derr = std::max(derr, std::abs(rho - rho0) / rho0);
+    }
   }
-  d.mass = domain_.sum(mass);
-  d.momentum = Vec2(domain_.sum(px), domain_.sum(py));
-  d.kinetic_energy = domain_.sum(ke);
-  d.potential_energy = domain_.sum(pe);
-  d.internal_energy = domain_.sum(ie);
-  d.wall_energy = domain_.sum(we);
+  domain_.sum(column_sums_);
+  double total[kDiagnosticSums] = {};
+  for (int c = 0; c < grid.n[0]; ++c)
+    for (int k = 0; k < kDiagnosticSums; ++k)
+      total[k] += column_sums_[static_cast<std::size_t>(c) * kDiagnosticSums + k];
+  d.mass = total[0];
+  d.momentum = Vec2(total[1], total[2]);
+  d.kinetic_energy = total[3];
+  d.potential_energy = total[4];
+  d.internal_energy = total[5];
+  d.wall_energy = total[6];
   d.max_speed = domain_.max(vmax);
   d.max_density_error = domain_.max(derr);
   return d;

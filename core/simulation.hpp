@@ -57,9 +57,10 @@ class Simulation {
 
   /// Free-surface elevation above the still-water level at every gauge of
   /// the scene, in scene order (NaN at a dry gauge), m.
-  void gauge_elevations(std::vector<double>& out) const;
-  /// Elevation at any x, m.
-  double elevation_at(double x) const;
+  /// Collective: every rank calls it and gets every value.
+  void gauge_elevations(std::vector<double>& out);
+  /// Elevation at any x, m (NaN where dry). Collective.
+  double elevation_at(double x);
 
   bool has_wave_maker() const { return paddle_line_ >= 0; }
   /// Paddle position now (scene position + displacement), and where it started, m.
@@ -96,6 +97,15 @@ class Simulation {
   Walls walls_;
   CellList<2> cells_;
   std::unique_ptr<Scheme> scheme_;
+  /// Migrate, rebuild the halo, sort into cells, and let the domain follow
+  /// the sort.
+  void redistribute();
+  /// Bring the halo's positions and densities up to date (after a step moved
+  /// the owned particles) for the gauges.
+  void refresh_positions_halo();
+  /// Elevation at x read from this rank's particles where it owns x's cell
+  /// column, else 0.
+  double local_elevation(double x) const;
   /// Eq. (14): set the paddle velocity from eta_D and eta_0 at this step.
   void drive_paddle();
   /// The [damping] zone.
@@ -129,6 +139,9 @@ class Simulation {
   double wave_K_ = 0.0, wave_A_ = 0.0;
   long lost_since_check_ = 0;
   bool settling_ = false;
+  bool halo_current_ = false;
+  static constexpr int kDiagnosticSums = 7;
+  std::vector<double> column_sums_;  // cell column x kDiagnosticSums
   std::vector<std::string> warnings_;
 };
 

@@ -103,7 +103,12 @@ TEST(DamBreak, ConventionalSchemeRunsToTheEnd) {
   sim.check_health();
   EXPECT_NEAR(sim.state().time, sc.time.end, sim.dt());
   EXPECT_EQ(sim.state().particles.owned(), n0);
-  EXPECT_EQ(sim.diagnostics().mass, m0);  // same masses, same particles: exactly equal
+  // Same masses, same particles. The diagnostics sum per cell column (so
+  // that they do not depend on the decomposition), and particles change
+  // columns, so the total is equal only to the rounding of 3,200 additions
+  // (below 3200 * 1.1e-16 = 4e-13 relative); one particle lost or gained
+  // would change it by 3e-4.
+  EXPECT_NEAR(sim.diagnostics().mass, m0, 1e-12 * m0);
   // The water has hit the far wall: the front is at the tank's end (4a).
   double xmax = 0;
   for (std::size_t i = 0; i < n0; ++i) xmax = std::max(xmax, sim.state().particles.x(0)[i]);
