@@ -6,10 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "apps/run_driver.hpp"
 #include "apps/scene_report.hpp"
 #include "core/simulation.hpp"
+#include "parallel/mpi_session.hpp"
 
 using namespace reefsph;
 
@@ -40,11 +42,22 @@ int make_tank_figures(const std::filesystem::path& out, const std::string& case_
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun (or another MPI launcher) MPI starts here; otherwise not at all.
+  std::unique_ptr<MpiSession> mpi;
+  try {
+    mpi = std::make_unique<MpiSession>(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "reefsph: error: " << e.what() << "\n";
+    return kOtherError;
+  }
+  const bool lead = mpi->rank() == 0;  // the rank that speaks
   CLI::App app{"reefsph: weakly compressible SPH for free-surface water waves (2D)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(code_version()));
   app.footer(
       "Exit codes: 0 success, 2 bad input, 3 run stopped by a detected instability, 1 other error.\n"
+      "Parallel runs: mpirun -np K reefsph run SCENE --threads T (slabs along x over K ranks, T OpenMP\n"
+      "threads each; the same results as one process).\n"
       "Scene reference: docs/scenes.md");
 
   std::string scene;
@@ -87,7 +100,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
+    const int rc = lead ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 1);
     return rc == 0 ? kSuccess : kBadInput;
   }
 
@@ -129,16 +142,25 @@ int main(int argc, char** argv) {
     opt.quiet = quiet;
     for (int i = 0; i < argc; ++i) opt.command_line += (i ? " " : "") + std::string(argv[i]);
     omp_set_num_threads(threads);
-    if (!quiet) std::cerr << "reefsph: " << sc.name << " (" << sc.scheme.name << ") -> " << opt.out.string() << "\n";
-    const int rc = run_scene(sc, opt);
-    if (rc == kSuccess && !quiet) std::cerr << "reefsph: results in " << opt.out.string() << "\n";
-    if (rc != kSuccess || !is_tank) return rc;
+    const auto domain = mpi->make_domain(sc);
+    if (!quiet && lead) {
+      std::cerr << "reefsph: " << sc.name << " (" << sc.scheme.name << ") -> " << opt.out.string();
+      if (mpi->active()) std::cerr << " on " << domain->ranks() << " MPI rank(s) x " << threads << " thread(s)";
+      std::cerr << "\n";
+    }
+    const int rc = run_scene(sc, opt, *domain);
+    if (rc == kSuccess && !quiet && lead) std::cerr << "reefsph: results in " << opt.out.string() << "\n";
+    if (rc != kSuccess || !is_tank || !lead) return rc;
     return make_tank_figures(opt.out, tank_case, tank_scheme);
   } catch (const InputError& e) {
-    std::cerr << "reefsph: error: " << e.what() << "\n";
+    // Scene errors are found alike on every rank: one says it, all stop.
+    if (lead) std::cerr << "reefsph: error: " << e.what() << "\n";
     return kBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "reefsph: error: " << e.what() << "\n";
+    // Possibly on some ranks only: the others would wait for ever.
+    std::cerr << "reefsph: error" << (mpi->active() ? " on rank " + std::to_string(mpi->rank()) : std::string()) << ": "
+              << e.what() << "\n";
+    if (mpi->size() > 1) mpi->abort(kOtherError);
     return kOtherError;
   }
 }

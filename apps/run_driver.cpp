@@ -10,9 +10,11 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 
 #include "apps/scene_report.hpp"
 #include "core/simulation.hpp"
+#include "parallel/mpi_domain.hpp"
 #include "parallel/snapshot_writer.hpp"
 
 namespace reefsph {
@@ -76,34 +78,41 @@ std::string duration(double s) {
 /// kept for the wave analysis at the end (waves.json).
 class WaveRecorder {
  public:
-  WaveRecorder(const std::filesystem::path& dir, const Scene& sc, bool paddle) : sc_(sc) {
+  /// Every rank records (the gauges are collective); `writer` writes the files.
+  WaveRecorder(const std::filesystem::path& dir, const Scene& sc, bool paddle, bool writer) : sc_(sc) {
     if (!sc.gauges.points.empty()) {
+      records_.resize(sc.gauges.points.size());
+      has_gauges_ = true;
+    }
+    if (!writer) return;
+    if (has_gauges_) {
       gauges_.open(dir / "gauges.csv");
       gauges_ << "time";
       for (const auto& g : sc.gauges.points) gauges_ << "," << g.name;
       gauges_ << "\n";
-      records_.resize(sc.gauges.points.size());
     }
     if (paddle) {
       paddle_.open(dir / "paddle.csv");
       paddle_ << "time,position,velocity,eta_d,eta_0\n";
     }
   }
-  void write(const Simulation& sim) {
+  void write(Simulation& sim) {
     const double t = sim.state().time;
     char buf[64];
-    if (gauges_.is_open()) {
+    if (has_gauges_) {
       sim.gauge_elevations(eta_);
+      for (std::size_t i = 0; i < eta_.size(); ++i) records_[i].push_back(eta_[i]);
+      times_.push_back(t);
+    }
+    if (gauges_.is_open()) {
       std::snprintf(buf, sizeof buf, "%.9g", t);
       gauges_ << buf;
-      for (std::size_t i = 0; i < eta_.size(); ++i) {
-        std::snprintf(buf, sizeof buf, ",%.9g", eta_[i]);
+      for (const double e : eta_) {
+        std::snprintf(buf, sizeof buf, ",%.9g", e);
         gauges_ << buf;
-        records_[i].push_back(eta_[i]);
       }
       gauges_ << "\n";
       gauges_.flush();
-      times_.push_back(t);
     }
     if (paddle_.is_open()) {
       const auto& p = sim.state().paddle;
@@ -208,6 +217,7 @@ class WaveRecorder {
 
  private:
   const Scene& sc_;
+  bool has_gauges_ = false;
   std::ofstream gauges_, paddle_;
   std::vector<double> eta_, times_;
   std::vector<std::vector<double>> records_;
@@ -215,10 +225,53 @@ class WaveRecorder {
 
 }  // namespace
 
-int run_scene(const Scene& scene, const RunOptions& opt) {
-  std::filesystem::create_directories(opt.out);
+/// balance.csv: one row per load-balance check of a decomposed run.
+std::string balance_csv(std::span<const BalanceRecord> log) {
+  std::string text = "step,imbalance,imbalance_after,work_imbalance,max_particles,mean_particles,moved\n";
+  char line[160];
+  for (const auto& r : log) {
+    std::snprintf(line, sizeof line, "%ld,%.6f,%.6f,%.6f,%ld,%.1f,%d\n", r.step, r.imbalance, r.imbalance_after,
+                  r.work_imbalance, r.max_particles, r.mean_particles, r.moved ? 1 : 0);
+    text += line;
+  }
+  return text;
+}
+
+/// run.json's "parallel" entry at the end of a run (collective).
+nlohmann::ordered_json parallel_summary(Domain& domain, int threads, const Scene& scene) {
+  nlohmann::ordered_json j = {{"ranks", domain.ranks()}, {"threads", threads}};
+  const auto* mpi = dynamic_cast<const MpiDomain*>(&domain);
+  if (!mpi) return j;
+  const auto log = domain.balance_log();
+  double worst = 1.0, worst_after = 1.0, worst_work = 1.0;
+  long moves = 0;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    worst = std::max(worst, log[i].imbalance);
+    worst_after = std::max(worst_after, log[i].imbalance_after);
+    if (i > 0) worst_work = std::max(worst_work, log[i].work_imbalance);  // the first record is the set-up
+    moves += log[i].moved ? 1 : 0;
+  }
+  j["decomposition"] = "slabs along x, cell columns of 2h";
+  j["rebalance_interval"] = scene.parallel.rebalance_interval;
+  j["rebalance_tolerance"] = scene.parallel.rebalance_tolerance;
+  j["balance_checks"] = log.empty() ? 0 : log.size() - 1;
+  j["rebalances"] = moves;
+  j["max_imbalance"] = worst;
+  j["max_imbalance_after_rebalance"] = worst_after;
+  j["max_work_imbalance"] = worst_work;
+  j["slab_starts"] = std::vector<int>(mpi->slab_starts().begin(), mpi->slab_starts().end());
+  j["migrated_to_lower_ranks"] = domain.sum(mpi->migrated_down());
+  j["migrated_to_higher_ranks"] = domain.sum(mpi->migrated_up());
+  j["max_comm_seconds"] = domain.max(mpi->comm_seconds());
+  return j;
+}
+
+int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain) {
+  // Rank 0 writes every file but snapshots.h5, which all ranks write.
+  const bool writer = domain.rank() == 0;
+  if (writer) std::filesystem::create_directories(opt.out);
+  domain.barrier();
   const auto t_setup = Clock::now();
-  SerialDomain domain;
   Simulation sim(scene, domain, opt.threads > 1 ? Threading::openmp : Threading::serial);
   const double setup_s = std::chrono::duration<double>(Clock::now() - t_setup).count();
 
@@ -228,23 +281,28 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
   run["started"] = utc_now();
   run["parameters"] = scene_parameters(scene);
   run["derived"] = derived_values(sim);
-  run["parallel"] = {{"ranks", domain.ranks()}, {"threads", opt.threads}};
+  run["parallel"] = parallel_summary(domain, opt.threads, scene);
   run["outputs"] = {"run.json", "diagnostics.csv", "snapshots.h5", "snapshots.xdmf"};
   if (!scene.gauges.points.empty()) {
     run["outputs"].push_back("gauges.csv");
     run["outputs"].push_back("waves.json");
   }
   if (sim.has_wave_maker()) run["outputs"].push_back("paddle.csv");
+  if (domain.ranks() > 1 || dynamic_cast<const MpiDomain*>(&domain)) run["outputs"].push_back("balance.csv");
   run["warnings"] = sim.warnings();
-  for (const auto& w : sim.warnings()) std::cerr << "reefsph: warning: " << w << "\n";
+  if (writer)
+    for (const auto& w : sim.warnings()) std::cerr << "reefsph: warning: " << w << "\n";
   run["status"] = "running";
   const auto run_json = opt.out / "run.json";
-  write_atomically(run_json, run.dump(2) + "\n");
+  auto save_run = [&] {
+    if (writer) write_atomically(run_json, run.dump(2) + "\n");
+  };
+  save_run();
 
   if (scene.settle.enabled) {
     // Before t = 0: the lattice comes to rest, then the gauges are zeroed.
     const auto ts = Clock::now();
-    if (!opt.quiet)
+    if (!opt.quiet && writer)
       std::cerr << "reefsph: settling for " << scene.settle.time << " s of simulated time before t = 0 ("
                 << std::lround(scene.settle.time / sim.dt()) << " steps)\n";
     long settle_steps = 0;
@@ -254,8 +312,8 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
       run["status"] = "unstable";
       run["message"] = std::string("while settling: ") + e.what();
       run["finished"] = utc_now();
-      write_atomically(run_json, run.dump(2) + "\n");
-      std::cerr << "reefsph: " << run["message"].get<std::string>() << "\n";
+      save_run();
+      if (writer) std::cerr << "reefsph: " << run["message"].get<std::string>() << "\n";
       return kUnstable;
     }
     nlohmann::ordered_json zeros = nlohmann::ordered_json::object();
@@ -265,11 +323,12 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
                      {"wall_seconds", std::chrono::duration<double>(Clock::now() - ts).count()},
                      {"gauge_zero", zeros},
                      {"eta0_zero", sim.state().eta0_zero}};
-    write_atomically(run_json, run.dump(2) + "\n");
+    save_run();
   }
-  DiagnosticsCsv diag(opt.out / "diagnostics.csv");
-  WaveRecorder waves(opt.out, scene, sim.has_wave_maker());
-  SnapshotWriter snaps(opt.out);
+  std::optional<DiagnosticsCsv> diag;
+  if (writer) diag.emplace(opt.out / "diagnostics.csv");
+  WaveRecorder waves(opt.out, scene, sim.has_wave_maker(), writer);
+  SnapshotWriter snaps(opt.out, domain);
   const long total_steps = scene.steps();
   const double dt = sim.dt();
   // Output times are multiples of the intervals, taken at the first step at
@@ -282,15 +341,19 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
     }
     return false;
   };
+  auto write_diagnostics = [&] {
+    const Diagnostics d = sim.diagnostics();  // collective
+    if (diag) diag->write(d);
+  };
   long next_snap = 0, next_diag = 0, next_gauge = 0;
   due(scene.output.snapshot_interval, next_snap);
   due(scene.output.diagnostics_interval, next_diag);
   due(scene.gauges.interval, next_gauge);
   snaps.write(sim.state());
-  diag.write(sim.diagnostics());
+  write_diagnostics();
   waves.write(sim);
 
-  const bool progress = !opt.quiet && isatty(STDERR_FILENO);
+  const bool progress = !opt.quiet && writer && isatty(STDERR_FILENO);
   const auto t0 = Clock::now();
   auto last_progress = t0;
   int code = kSuccess;
@@ -300,7 +363,7 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
     for (long s = 0; s < total_steps; ++s) {
       sim.step();
       const bool last = s + 1 == total_steps;
-      if (due(scene.output.diagnostics_interval, next_diag) || last) diag.write(sim.diagnostics());
+      if (due(scene.output.diagnostics_interval, next_diag) || last) write_diagnostics();
       if (due(scene.gauges.interval, next_gauge)) waves.write(sim);
       if ((scene.output.snapshot_interval > 0.0 && due(scene.output.snapshot_interval, next_snap)) || last)
         snaps.write(sim.state());
@@ -319,10 +382,11 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
     if (progress) std::fprintf(stderr, "\n");
     code = kUnstable;
     message = e.what();
-    std::cerr << "reefsph: " << message << "\n";
+    if (writer) std::cerr << "reefsph: " << message << "\n";
   }
   wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const long steps = sim.state().step;
+  const auto particles = sim.global_particles();
   run["finished"] = utc_now();
   run["status"] = code == kSuccess ? "completed" : "unstable";
   if (!message.empty()) run["message"] = message;
@@ -332,10 +396,14 @@ int run_scene(const Scene& scene, const RunOptions& opt) {
                    {"simulated_time", sim.state().time},
                    {"snapshots", snaps.count()},
                    {"particle_steps_per_second",
-                    wall > 0 ? static_cast<double>(steps) * static_cast<double>(sim.global_particles()) / wall : 0.0}};
-  if (sim.has_wave_maker() || !scene.gauges.points.empty())
-    write_atomically(opt.out / "waves.json", waves.analysis(sim).dump(2) + "\n");
-  write_atomically(run_json, run.dump(2) + "\n");
+                    wall > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / wall : 0.0}};
+  run["parallel"] = parallel_summary(domain, opt.threads, scene);
+  if (writer) {
+    if (!domain.balance_log().empty()) write_atomically(opt.out / "balance.csv", balance_csv(domain.balance_log()));
+    if (sim.has_wave_maker() || !scene.gauges.points.empty())
+      write_atomically(opt.out / "waves.json", waves.analysis(sim).dump(2) + "\n");
+  }
+  save_run();
   return code;
 }
 

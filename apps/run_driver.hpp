@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/domain.hpp"
 #include "core/scene.hpp"
 
 namespace reefsph {
@@ -20,7 +21,8 @@ struct RunOptions {
   std::string command_line;
 };
 
-/// Run to scene.time.end; returns an ExitCode.
-int run_scene(const Scene& scene, const RunOptions& options);
+/// Run to scene.time.end on `domain` (every rank calls it); returns an
+/// ExitCode. Rank 0 writes the files, all ranks write snapshots.h5.
+int run_scene(const Scene& scene, const RunOptions& options, Domain& domain);
 
 }  // namespace reefsph

@@ -7,27 +7,53 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "parallel/mpi_domain.hpp"
+
 namespace reefsph {
 
 namespace {
 void check(herr_t e, const char* what) {
   if (e < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
 }
-
-void write_dataset(hid_t group, const char* name, hid_t type, const void* data, std::size_t n, std::size_t cols) {
-  hsize_t dims[2] = {n, cols};
-  const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
-  const hid_t ds = H5Dcreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (ds < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
-  if (n > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
-  H5Dclose(ds);
-  H5Sclose(space);
-}
 }  // namespace
 
-SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir) : dir_(dir) {
+/// Rows [offset, offset + n) of a dataset of `total` rows and `cols` columns
+/// (1: a vector). In a parallel run every rank calls it (collective create
+/// and write), a rank without particles with an empty selection.
+void SnapshotWriter::write_dataset(std::int64_t where, const char* name, std::int64_t type, const void* data,
+                                   std::size_t n, std::size_t cols) const {
+  const int rank = cols == 1 ? 1 : 2;
+  hsize_t dims[2] = {total_, cols};
+  const hid_t file_space = H5Screate_simple(rank, dims, nullptr);
+  const hid_t ds = H5Dcreate2(where, name, type, file_space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (ds < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
+  hsize_t start[2] = {offset_, 0}, count[2] = {n, cols};
+  const hid_t mem_space = H5Screate_simple(rank, count, nullptr);
+  if (n > 0) {
+    check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr), "H5Sselect_hyperslab");
+  } else {
+    H5Sselect_none(file_space);
+    H5Sselect_none(mem_space);
+  }
+  if (total_ > 0) check(H5Dwrite(ds, type, mem_space, file_space, transfer_, data), "H5Dwrite");
+  H5Sclose(mem_space);
+  H5Dclose(ds);
+  H5Sclose(file_space);
+}
+
+SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, const Domain& domain) : dir_(dir) {
+  if (const auto* mpi = dynamic_cast<const MpiDomain*>(&domain)) {
+    comm_ = mpi->comm();
+    rank_ = mpi->rank();
+  }
+  if (comm_ != MPI_COMM_NULL) {
+    access_ = H5Pcreate(H5P_FILE_ACCESS);
+    check(H5Pset_fapl_mpio(access_, comm_, MPI_INFO_NULL), "H5Pset_fapl_mpio");
+    transfer_ = H5Pcreate(H5P_DATASET_XFER);
+    check(H5Pset_dxpl_mpio(transfer_, H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
+  }
   const auto path = (dir_ / "snapshots.h5").string();
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access_);
   if (file_ < 0) throw std::runtime_error("cannot create " + path);
   const hid_t g = H5Gcreate2(file_, "/snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Gclose(g);
@@ -37,6 +63,8 @@ SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir) : dir_(dir) {
 
 SnapshotWriter::~SnapshotWriter() {
   if (file_ >= 0) H5Fclose(file_);
+  if (access_ != H5P_DEFAULT) H5Pclose(access_);
+  if (transfer_ != H5P_DEFAULT) H5Pclose(transfer_);
 }
 
 // The file is open only while a snapshot is written: between snapshots it is
@@ -45,11 +73,21 @@ SnapshotWriter::~SnapshotWriter() {
 void SnapshotWriter::write(const SimState& st) {
   const auto& ps = st.particles;
   const std::size_t n = ps.owned();
+  // This rank's rows follow the lower ranks' (rank order, then cell order).
+  total_ = n;
+  offset_ = 0;
+  if (comm_ != MPI_COMM_NULL) {
+    unsigned long local = n, before = 0, all = 0;
+    MPI_Exscan(&local, &before, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm_);
+    MPI_Allreduce(&local, &all, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm_);
+    offset_ = rank_ == 0 ? 0 : before;
+    total_ = all;
+  }
   char name[32];
   std::snprintf(name, sizeof name, "%06zu", entries_.size());
   const std::string group = std::string("/snapshots/") + name;
   const auto path = (dir_ / "snapshots.h5").string();
-  file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, access_);
   if (file_ < 0) throw std::runtime_error("cannot reopen " + path);
   const hid_t g = H5Gcreate2(file_, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (g < 0) throw std::runtime_error("HDF5: cannot create group " + group);
@@ -71,13 +109,13 @@ void SnapshotWriter::write(const SimState& st) {
       for (int d = 0; d < 2; ++d) buf_[2 * i + d] = field == 0 ? ps.x(d)[i] : ps.v(d)[i];
     write_dataset(g, field == 0 ? "position" : "velocity", H5T_NATIVE_DOUBLE, buf_.data(), n, 2);
   }
-  // Vertex connectivity 0..n-1, shared by every snapshot of n particles:
+  // Vertex connectivity 0..N-1, shared by every snapshot of N particles:
   // ParaView draws points only as cells, and XDMF's Polyvertex topology
   // needs it explicitly.
-  const std::string vertices = "vertices_" + std::to_string(n);
+  const std::string vertices = "vertices_" + std::to_string(total_);
   if (H5Lexists(file_, vertices.c_str(), H5P_DEFAULT) <= 0) {
     ids_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) ids_[i] = i;
+    for (std::size_t i = 0; i < n; ++i) ids_[i] = offset_ + i;
     write_dataset(file_, vertices.c_str(), H5T_NATIVE_UINT64, ids_.data(), n, 1);
   }
   write_dataset(g, "density", H5T_NATIVE_DOUBLE, ps.rho().data(), n, 1);
@@ -85,8 +123,8 @@ void SnapshotWriter::write(const SimState& st) {
   H5Gclose(g);
   check(H5Fclose(file_), "H5Fclose");
   file_ = -1;
-  entries_.push_back({group, st.time, n});
-  write_xdmf();
+  entries_.push_back({group, st.time, static_cast<std::size_t>(total_)});
+  if (rank_ == 0) write_xdmf();
 }
 
 void SnapshotWriter::write_xdmf() const {

@@ -2,42 +2,58 @@
 /// snapshots.h5 and snapshots.xdmf: one group per output time,
 /// /snapshots/NNNNNN with attribute `time` (s) and datasets `id` (N),
 /// `position` (N x 2, m), `velocity` (N x 2, m/s), `density` (N, kg/m^3) and
-/// `pressure` (N, Pa). Rows are in storage (cell) order: match particles by id.
+/// `pressure` (N, Pa). Rows are in storage (cell) order, in a parallel run
+/// rank by rank: match particles by id.
 /// `/vertices_N` holds 0..N-1, the vertex cells the XDMF index points to.
 ///
 /// Safety: the HDF5 file is closed after every snapshot, and the XDMF index is
 /// rewritten through a temporary file and a rename, so a later failure never
 /// leaves earlier snapshots unreadable.
+///
+/// In a parallel run (an MpiDomain) every rank writes its rows of the same
+/// datasets collectively through MPI-IO: one file, the same layout; rank 0
+/// writes the XDMF index.
 #pragma once
+
+#include <mpi.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "core/domain.hpp"
 #include "core/state.hpp"
 
 namespace reefsph {
 
 class SnapshotWriter {
  public:
-  explicit SnapshotWriter(const std::filesystem::path& dir);
+  /// Creates DIR/snapshots.h5 (collective when `domain` is an MpiDomain).
+  SnapshotWriter(const std::filesystem::path& dir, const Domain& domain);
   ~SnapshotWriter();
   SnapshotWriter(const SnapshotWriter&) = delete;
   SnapshotWriter& operator=(const SnapshotWriter&) = delete;
 
+  /// Append the state's owned particles as the next snapshot (collective).
   void write(const SimState& state);
   std::size_t count() const { return entries_.size(); }
 
  private:
   void write_xdmf() const;
+  void write_dataset(std::int64_t where, const char* name, std::int64_t type, const void* data, std::size_t n,
+                     std::size_t cols) const;
   struct Entry {
     std::string group;
     double time;
     std::size_t n;
   };
   std::filesystem::path dir_;
-  std::int64_t file_ = -1;  // hid_t
+  std::int64_t file_ = -1;                  // hid_t
+  std::int64_t access_ = 0, transfer_ = 0;  // property lists (H5P_DEFAULT = 0 in serial)
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  int rank_ = 0;
+  unsigned long long total_ = 0, offset_ = 0;  // rows of this snapshot: all, and before this rank's
   std::vector<Entry> entries_;
   std::vector<double> buf_;
   std::vector<std::uint64_t> ids_;

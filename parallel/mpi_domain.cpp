@@ -1,0 +1,368 @@
+/// \file mpi_domain.cpp
+#include "parallel/mpi_domain.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+#include "parallel/slabs.hpp"
+
+namespace reefsph {
+
+namespace {
+constexpr int kW = ParticleSet<2>::kPacked;
+constexpr int kTagCount = 11, kTagHalo = 12, kTagField = 13, kTagMigrate = 14;
+
+void check(int err, const char* what) {
+  if (err != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
+}
+
+/// max / mean of per-rank values (1 when the mean is 0).
+template <class T>
+double imbalance_of(const std::vector<T>& v) {
+  if (v.empty()) return 1.0;
+  double sum = 0.0, mx = 0.0;
+  for (const T x : v) {
+    sum += static_cast<double>(x);
+    mx = std::max(mx, static_cast<double>(x));
+  }
+  const double mean = sum / static_cast<double>(v.size());
+  return mean > 0.0 ? mx / mean : 1.0;
+}
+}  // namespace
+
+MpiDomain::MpiDomain(MPI_Comm comm, const ParallelParams& params) : comm_(comm), params_(params) {
+  check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
+  check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
+  send_count_.assign(static_cast<std::size_t>(size_), 0);
+  recv_count_ = send_displ_ = recv_displ_ = fill_ = send_count_;
+  work_all_.assign(static_cast<std::size_t>(size_), 0.0);
+  check(MPI_Type_contiguous(kW, MPI_DOUBLE, &particle_), "MPI_Type_contiguous");
+  check(MPI_Type_commit(&particle_), "MPI_Type_commit");
+}
+
+MpiDomain::~MpiDomain() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Type_free(&particle_);
+}
+
+void MpiDomain::set_slabs(std::vector<int> starts) {
+  start_ = std::move(starts);
+  owner_.assign(static_cast<std::size_t>(grid_.n[0]), 0);
+  for (int k = 0; k < size_; ++k)
+    for (int c = start_[static_cast<std::size_t>(k)]; c < start_[static_cast<std::size_t>(k) + 1]; ++c)
+      owner_[static_cast<std::size_t>(c)] = k;
+  first_ = start_[static_cast<std::size_t>(rank_)];
+  last_ = start_[static_cast<std::size_t>(rank_) + 1];
+  boundaries_moved_ = true;
+}
+
+void MpiDomain::decompose(const Grid<2>& grid, ParticleSet<2>& ps) {
+  grid_ = grid;
+  const int ncol = grid.n[0];
+  if (ncol < size_)
+    throw std::invalid_argument("the cell grid is " + std::to_string(ncol) + " columns wide: too few for " +
+                                std::to_string(size_) + " ranks");
+  counts_.assign(static_cast<std::size_t>(ncol), 0);
+  counts_local_ = counts_;
+  // Every rank holds the same initial particles: the same counts, the same slabs.
+  for (std::size_t i = 0; i < ps.size(); ++i) ++counts_[static_cast<std::size_t>(column_of(ps.x(0)[i]))];
+  if (params_.initial == "equal-width") {
+    // Deliberately blind to where the particles are (to exercise the balancer).
+    const std::vector<long> flat(static_cast<std::size_t>(ncol), 0L);
+    set_slabs(balanced_slabs(flat, size_));
+  } else {
+    set_slabs(balanced_slabs(counts_, size_));
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (owns_column(column_of(ps.x(0)[i]))) ps.copy(i, kept++);
+  ps.resize(kept);
+  ps.set_owned(kept);
+  const auto loads = slab_loads(counts_, start_);
+  BalanceRecord r;
+  r.imbalance = r.imbalance_after = imbalance_of(loads);
+  r.max_particles = *std::max_element(loads.begin(), loads.end());
+  r.mean_particles = static_cast<double>(std::accumulate(loads.begin(), loads.end(), 0L)) / size_;
+  log_.push_back(r);
+  last_check_ = Clock::now();
+}
+
+void MpiDomain::exchange(ParticleSet<2>& ps) {
+  migrate(ps);
+  build_halo(ps);
+}
+
+void MpiDomain::migrate(ParticleSet<2>& ps) {
+  const std::size_t n = ps.owned();
+  ps.resize(n);  // the halo is rebuilt below
+  std::fill(send_count_.begin(), send_count_.end(), 0);
+  dest_.resize(n);
+  const auto x = ps.x(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int o = owner_[static_cast<std::size_t>(column_of(x[i]))];
+    dest_[i] = o;
+    if (o != rank_) ++send_count_[static_cast<std::size_t>(o)];
+  }
+  int total_send = 0;
+  for (int k = 0; k < size_; ++k) {
+    send_displ_[static_cast<std::size_t>(k)] = total_send;
+    total_send += send_count_[static_cast<std::size_t>(k)];
+    if (k < rank_) migrated_down_ += send_count_[static_cast<std::size_t>(k)];
+    if (k > rank_) migrated_up_ += send_count_[static_cast<std::size_t>(k)];
+  }
+  send_buf_.resize(static_cast<std::size_t>(total_send) * kW);
+  fill_ = send_displ_;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int o = dest_[i];
+    if (o == rank_) {
+      if (kept != i) ps.copy(i, kept);
+      ++kept;
+    } else {
+      ps.pack(i, send_buf_.data() + static_cast<std::size_t>(fill_[static_cast<std::size_t>(o)]++) * kW);
+    }
+  }
+  int total_recv = 0;
+  // A particle moves less than a cell column per step (|v| dt < c0 dt <
+  // 2h), so unless the boundaries just moved it can only go to a neighbour:
+  // two point-to-point exchanges instead of an all-to-all (whose cost grows
+  // with the rank count). One cheap reduction confirms it.
+  bool general = boundaries_moved_;
+  if (!general) {
+    int far = 0, any_far = 0;
+    for (int k = 0; k < size_; ++k)
+      if (send_count_[static_cast<std::size_t>(k)] > 0 && (k < rank_ - 1 || k > rank_ + 1)) far = 1;
+    CommTimer t(*this);
+    check(MPI_Allreduce(&far, &any_far, 1, MPI_INT, MPI_LOR, comm_), "MPI_Allreduce");
+    general = any_far != 0;
+  }
+  boundaries_moved_ = false;
+  if (!general) {
+    CommTimer t(*this);
+    const int nb[2] = {rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL, rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL};
+    int send_n[2] = {0, 0}, recv_n[2] = {0, 0}, displ[2] = {0, 0};
+    for (int s = 0; s < 2; ++s)
+      if (nb[s] != MPI_PROC_NULL) {
+        send_n[s] = send_count_[static_cast<std::size_t>(nb[s])];
+        displ[s] = send_displ_[static_cast<std::size_t>(nb[s])];
+      }
+    check(MPI_Sendrecv(&send_n[0], 1, MPI_INT, nb[0], kTagMigrate, &recv_n[1], 1, MPI_INT, nb[1], kTagMigrate, comm_,
+                       MPI_STATUS_IGNORE),
+          "MPI_Sendrecv");
+    check(MPI_Sendrecv(&send_n[1], 1, MPI_INT, nb[1], kTagMigrate, &recv_n[0], 1, MPI_INT, nb[0], kTagMigrate, comm_,
+                       MPI_STATUS_IGNORE),
+          "MPI_Sendrecv");
+    total_recv = recv_n[0] + recv_n[1];
+    recv_buf_.resize(static_cast<std::size_t>(total_recv) * kW);
+    MPI_Request req[4];
+    check(MPI_Irecv(recv_buf_.data(), recv_n[0], particle_, nb[0], kTagMigrate, comm_, &req[0]), "MPI_Irecv");
+    check(MPI_Irecv(recv_buf_.data() + static_cast<std::size_t>(recv_n[0]) * kW, recv_n[1], particle_, nb[1],
+                    kTagMigrate, comm_, &req[1]),
+          "MPI_Irecv");
+    for (int s = 0; s < 2; ++s)
+      check(MPI_Isend(send_buf_.data() + static_cast<std::size_t>(displ[s]) * kW, send_n[s], particle_, nb[s],
+                      kTagMigrate, comm_, &req[2 + s]),
+            "MPI_Isend");
+    check(MPI_Waitall(4, req, MPI_STATUSES_IGNORE), "MPI_Waitall");
+  } else {
+    CommTimer t(*this);
+    check(MPI_Alltoall(send_count_.data(), 1, MPI_INT, recv_count_.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
+    for (int k = 0; k < size_; ++k) {
+      recv_displ_[static_cast<std::size_t>(k)] = total_recv;
+      total_recv += recv_count_[static_cast<std::size_t>(k)];
+    }
+    recv_buf_.resize(static_cast<std::size_t>(total_recv) * kW);
+    check(MPI_Alltoallv(send_buf_.data(), send_count_.data(), send_displ_.data(), particle_, recv_buf_.data(),
+                        recv_count_.data(), recv_displ_.data(), particle_, comm_),
+          "MPI_Alltoallv");
+  }
+  ps.resize(kept + static_cast<std::size_t>(total_recv));
+  for (int k = 0; k < total_recv; ++k)
+    ps.unpack(kept + static_cast<std::size_t>(k), recv_buf_.data() + static_cast<std::size_t>(k) * kW);
+  ps.set_owned(kept + static_cast<std::size_t>(total_recv));
+}
+
+void MpiDomain::build_halo(ParticleSet<2>& ps) {
+  const std::size_t n = ps.owned();
+  const int lower = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
+  const int upper = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
+  export_[0].clear();
+  export_[1].clear();
+  const auto x = ps.x(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = column_of(x[i]);
+    if (lower != MPI_PROC_NULL && c == first_) export_[0].push_back(static_cast<std::uint32_t>(i));
+    if (upper != MPI_PROC_NULL && c == last_ - 1) export_[1].push_back(static_cast<std::uint32_t>(i));
+  }
+  for (int s = 0; s < 2; ++s) {
+    auto& buf = halo_send_[s];
+    buf.resize(export_[s].size() * kW);
+    for (std::size_t k = 0; k < export_[s].size(); ++k) ps.pack(export_[s][k], buf.data() + k * kW);
+  }
+  {
+    CommTimer t(*this);
+    int send_n[2] = {static_cast<int>(export_[0].size()), static_cast<int>(export_[1].size())};
+    import_n_[0] = import_n_[1] = 0;
+    // What goes down arrives at the lower rank from above, and back.
+    check(MPI_Sendrecv(&send_n[0], 1, MPI_INT, lower, kTagCount, &import_n_[1], 1, MPI_INT, upper, kTagCount, comm_,
+                       MPI_STATUS_IGNORE),
+          "MPI_Sendrecv");
+    check(MPI_Sendrecv(&send_n[1], 1, MPI_INT, upper, kTagCount, &import_n_[0], 1, MPI_INT, lower, kTagCount, comm_,
+                       MPI_STATUS_IGNORE),
+          "MPI_Sendrecv");
+    for (int s = 0; s < 2; ++s) halo_recv_[s].resize(static_cast<std::size_t>(import_n_[s]) * kW);
+    MPI_Request req[4];
+    const int nb[2] = {lower, upper};
+    for (int s = 0; s < 2; ++s) {
+      check(MPI_Irecv(halo_recv_[s].data(), import_n_[s] * kW, MPI_DOUBLE, nb[s], kTagHalo, comm_, &req[s]),
+            "MPI_Irecv");
+      check(MPI_Isend(halo_send_[s].data(), send_n[s] * kW, MPI_DOUBLE, nb[s], kTagHalo, comm_, &req[2 + s]),
+            "MPI_Isend");
+    }
+    check(MPI_Waitall(4, req, MPI_STATUSES_IGNORE), "MPI_Waitall");
+  }
+  const std::size_t halo = static_cast<std::size_t>(import_n_[0] + import_n_[1]);
+  ps.resize(n + halo);
+  import_pos_.resize(halo);
+  std::size_t k = 0;
+  for (int s = 0; s < 2; ++s)
+    for (int q = 0; q < import_n_[s]; ++q, ++k) {
+      import_pos_[k] = static_cast<std::uint32_t>(n + k);
+      ps.unpack(n + k, halo_recv_[s].data() + static_cast<std::size_t>(q) * kW);
+    }
+  ps.set_owned(n);
+}
+
+void MpiDomain::reordered(std::span<const std::uint32_t> perm) {
+  inverse_.resize(perm.size());
+  for (std::size_t i = 0; i < perm.size(); ++i) inverse_[perm[i]] = static_cast<std::uint32_t>(i);
+  for (auto& ex : export_)
+    for (auto& e : ex) e = inverse_[e];
+  for (auto& p : import_pos_) p = inverse_[p];
+}
+
+void MpiDomain::refresh_halo(ParticleSet<2>& ps, std::span<const int> fields) {
+  const std::size_t nf = fields.size();
+  for (int s = 0; s < 2; ++s) {
+    auto& buf = halo_send_[s];
+    buf.resize(export_[s].size() * nf);
+    for (std::size_t f = 0; f < nf; ++f) {
+      const double* col = ps.data(fields[f]);
+      for (std::size_t k = 0; k < export_[s].size(); ++k) buf[k * nf + f] = col[export_[s][k]];
+    }
+    halo_recv_[s].resize(static_cast<std::size_t>(import_n_[s]) * nf);
+  }
+  {
+    CommTimer t(*this);
+    const int nb[2] = {rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL, rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL};
+    MPI_Request req[4];
+    const int w = static_cast<int>(nf);
+    for (int s = 0; s < 2; ++s) {
+      check(MPI_Irecv(halo_recv_[s].data(), import_n_[s] * w, MPI_DOUBLE, nb[s], kTagField, comm_, &req[s]),
+            "MPI_Irecv");
+      check(MPI_Isend(halo_send_[s].data(), static_cast<int>(export_[s].size()) * w, MPI_DOUBLE, nb[s], kTagField,
+                      comm_, &req[2 + s]),
+            "MPI_Isend");
+    }
+    check(MPI_Waitall(4, req, MPI_STATUSES_IGNORE), "MPI_Waitall");
+  }
+  std::size_t k = 0;
+  for (int s = 0; s < 2; ++s)
+    for (int q = 0; q < import_n_[s]; ++q, ++k) {
+      const std::size_t pos = import_pos_[k];
+      for (std::size_t f = 0; f < nf; ++f)
+        ps.data(fields[f])[pos] = halo_recv_[s][static_cast<std::size_t>(q) * nf + f];
+    }
+}
+
+void MpiDomain::column_counts(const ParticleSet<2>& ps, std::vector<long>& out) {
+  std::fill(counts_local_.begin(), counts_local_.end(), 0L);
+  const auto x = ps.x(0);
+  for (std::size_t i = 0; i < ps.owned(); ++i) ++counts_local_[static_cast<std::size_t>(column_of(x[i]))];
+  out.resize(counts_local_.size());
+  CommTimer t(*this);
+  check(MPI_Allreduce(counts_local_.data(), out.data(), static_cast<int>(out.size()), MPI_LONG, MPI_SUM, comm_),
+        "MPI_Allreduce");
+}
+
+bool MpiDomain::rebalance(const ParticleSet<2>& ps, long step) {
+  // Compute seconds since the last check: wall time less time in MPI calls.
+  const auto now = Clock::now();
+  const double work = std::chrono::duration<double>(now - last_check_).count() - (comm_s_ - comm_at_last_check_);
+  {
+    CommTimer t(*this);
+    check(MPI_Allgather(&work, 1, MPI_DOUBLE, work_all_.data(), 1, MPI_DOUBLE, comm_), "MPI_Allgather");
+  }
+  // Costs are the owned particles of each column: the same on every rank, so
+  // every rank takes the same decision.
+  column_counts(ps, counts_);
+  const auto loads = slab_loads(counts_, start_);
+  BalanceRecord r;
+  r.step = step;
+  r.imbalance = r.imbalance_after = imbalance_of(loads);
+  r.work_imbalance = imbalance_of(work_all_);
+  r.max_particles = *std::max_element(loads.begin(), loads.end());
+  r.mean_particles = static_cast<double>(std::accumulate(loads.begin(), loads.end(), 0L)) / size_;
+  if (r.imbalance > params_.rebalance_tolerance) {
+    auto next = balanced_slabs(counts_, size_);
+    const auto next_loads = slab_loads(counts_, next);
+    if (*std::max_element(next_loads.begin(), next_loads.end()) < r.max_particles) {
+      set_slabs(std::move(next));
+      r.moved = true;
+      r.imbalance_after = imbalance_of(next_loads);
+    }
+  }
+  log_.push_back(r);
+  last_check_ = Clock::now();
+  comm_at_last_check_ = comm_s_;
+  return r.moved;
+}
+
+void MpiDomain::sum(std::span<double> values) {
+  CommTimer t(*this);
+  check(MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_SUM, comm_),
+        "MPI_Allreduce");
+}
+
+double MpiDomain::sum(double local) {
+  CommTimer t(*this);
+  double g = 0.0;
+  check(MPI_Allreduce(&local, &g, 1, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
+  return g;
+}
+
+double MpiDomain::max(double local) {
+  CommTimer t(*this);
+  double g = 0.0;
+  check(MPI_Allreduce(&local, &g, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+  return g;
+}
+
+long MpiDomain::sum(long local) {
+  CommTimer t(*this);
+  long g = 0;
+  check(MPI_Allreduce(&local, &g, 1, MPI_LONG, MPI_SUM, comm_), "MPI_Allreduce");
+  return g;
+}
+
+std::string MpiDomain::first_text(const std::string& local) {
+  CommTimer t(*this);
+  const int mine = local.empty() ? size_ : rank_;
+  int from = size_;
+  check(MPI_Allreduce(&mine, &from, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce");
+  if (from == size_) return {};
+  int len = static_cast<int>(local.size());
+  check(MPI_Bcast(&len, 1, MPI_INT, from, comm_), "MPI_Bcast");
+  std::string text = rank_ == from ? local : std::string(static_cast<std::size_t>(len), ' ');
+  check(MPI_Bcast(text.data(), len, MPI_CHAR, from, comm_), "MPI_Bcast");
+  return text;
+}
+
+void MpiDomain::barrier() {
+  CommTimer t(*this);
+  check(MPI_Barrier(comm_), "MPI_Barrier");
+}
+
+}  // namespace reefsph

@@ -1,0 +1,48 @@
+/// \file mpi_session.cpp
+#include "parallel/mpi_session.hpp"
+
+#include <mpi.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "parallel/mpi_domain.hpp"
+
+namespace reefsph {
+
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "SLURM_PROCID"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+MpiSession::MpiSession(int& argc, char**& argv) {
+  if (!launched_by_mpi()) return;
+  int provided = 0;
+  if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
+    throw std::runtime_error("MPI_Init_thread failed");
+  active_ = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  if (provided < MPI_THREAD_FUNNELED) {
+    if (rank_ == 0) std::fputs("reefsph: error: the MPI library does not provide MPI_THREAD_FUNNELED\n", stderr);
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+}
+
+MpiSession::~MpiSession() {
+  if (active_) MPI_Finalize();
+}
+
+std::unique_ptr<Domain> MpiSession::make_domain(const Scene& scene) const {
+  if (!active_) return std::make_unique<SerialDomain>();
+  return std::make_unique<MpiDomain>(MPI_COMM_WORLD, scene.parallel);
+}
+
+void MpiSession::abort(int code) const {
+  if (active_) MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);
+}
+
+}  // namespace reefsph

@@ -1,0 +1,41 @@
+/// \file mpi_session.hpp
+/// MPI for the whole process, when an MPI launcher started it (mpirun,
+/// mpiexec, srun): MPI_Init_thread on construction (MPI_THREAD_FUNNELED:
+/// only the main thread calls MPI, outside OpenMP regions) and MPI_Finalize
+/// on destruction. Started without a launcher, the program runs as one
+/// process without initialising MPI at all.
+#pragma once
+
+#include <memory>
+
+#include "core/domain.hpp"
+#include "core/scene.hpp"
+
+namespace reefsph {
+
+class MpiSession {
+ public:
+  MpiSession(int& argc, char**& argv);
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+
+  /// Whether MPI was initialised (the process was started by a launcher).
+  bool active() const { return active_; }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  /// The run's domain: a slab decomposition over every process of the
+  /// launch when active (even one), else the one-process SerialDomain.
+  std::unique_ptr<Domain> make_domain(const Scene& scene) const;
+  /// End every process of the launch (an error on some processes only).
+  [[noreturn]] void abort(int code) const;
+
+ private:
+  bool active_ = false;
+  int rank_ = 0, size_ = 1;
+};
+
+/// Whether the environment shows an MPI launcher (Open MPI, PMIx, PMI, Slurm).
+bool launched_by_mpi();
+
+}  // namespace reefsph
