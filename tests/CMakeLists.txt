@@ -28,6 +28,7 @@ reefsph_test(test_hydrostatic)
 reefsph_test(test_dam_break)
 reefsph_test(test_lattice)
 reefsph_test(test_reef_tank)
+reefsph_test(test_slabs)
 
 # The flat-bed flume, run once per scheme through the command line (CTest
 # fixtures, a few minutes each); test_flat_flume reads their waves.json.
@@ -42,3 +43,40 @@ add_executable(test_flat_flume test_flat_flume.cpp)
 target_link_libraries(test_flat_flume PRIVATE reefsph_testing nlohmann_json::nlohmann_json)
 target_compile_definitions(test_flat_flume PRIVATE REEFSPH_FLUME_RUNS="${FLUME_RUNS}")
 gtest_discover_tests(test_flat_flume DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED flat_flume)
+
+# MPI equivalence: the dam break and a short reef tank, once without mpirun
+# (the one-process reference) and under mpirun at 1-4 ranks x 1-2 threads
+# (CTest fixtures, a few seconds each); test_mpi_equivalence compares them.
+# Ranks beyond the cores need --oversubscribe, root needs the two
+# OMPI_ALLOW_RUN_AS_ROOT variables, and idle OpenMP threads must sleep
+# rather than spin when ranks x threads exceeds the cores.
+set(MPI_RUNS "${CMAKE_CURRENT_BINARY_DIR}/mpi")
+set(MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_WAIT_POLICY=passive)
+set(MPI_SETS_dam-break
+    --set particles.dp=0.0073 --set time.end=0.12 --set output.snapshot_interval=0.04
+    --set output.diagnostics_interval=0.001 --set parallel.rebalance_interval=50
+    --set parallel.rebalance_tolerance=1.0 --set parallel.initial=equal-width)
+set(MPI_SETS_reef-tank
+    --set time.end=0.06 --set settle.time=0.015 --set gauges.interval=0.003
+    --set output.snapshot_interval=0.03 --set output.diagnostics_interval=0.003
+    --set parallel.rebalance_interval=50)
+foreach(scene dam-break reef-tank)
+  add_test(NAME mpi_${scene}_serial
+           COMMAND reefsph run ${scene} ${MPI_SETS_${scene}} --threads 1 --out "${MPI_RUNS}/${scene}/serial" --quiet)
+  set_tests_properties(mpi_${scene}_serial PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300)
+  foreach(ranks 1 2 3 4)
+    foreach(threads 1 2)
+      set(name mpi_${scene}_np${ranks}_t${threads})
+      add_test(NAME ${name}
+               COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe
+                       $<TARGET_FILE:reefsph> run ${scene} ${MPI_SETS_${scene}} --threads ${threads}
+                       --out "${MPI_RUNS}/${scene}/np${ranks}_t${threads}" --quiet)
+      set_tests_properties(${name} PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}" TIMEOUT 300
+                                              PROCESSORS ${ranks})
+    endforeach()
+  endforeach()
+endforeach()
+add_executable(test_mpi_equivalence test_mpi_equivalence.cpp)
+target_link_libraries(test_mpi_equivalence PRIVATE reefsph_testing reefsph::parallel nlohmann_json::nlohmann_json)
+target_compile_definitions(test_mpi_equivalence PRIVATE REEFSPH_MPI_RUNS="${MPI_RUNS}")
+gtest_discover_tests(test_mpi_equivalence DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED mpi_runs)

@@ -1,0 +1,199 @@
+// The equivalence requirement of the MPI layer: a run on K ranks and T
+// threads gives the same particle fields (matched by global id), the same
+// diagnostics and the same gauge and paddle records as one process on one
+// thread, bit for bit.
+//
+// The runs are CTest fixtures (tests/CMakeLists.txt): `reefsph run` without
+// mpirun (SerialDomain, the reference), then `mpirun -np K reefsph run
+// --threads T` for K = 1..4 and T = 1, 2, of
+// - the dam break at a/dp = 20 for 0.12 s (6,576 steps), slabs first of equal
+//   width (all the water on rank 0), checked every 50 steps with a tolerance
+//   of 1.0: the first check moves most particles up, and later ones move
+//   boundaries both ways as the surge spreads;
+// - the reef tank at the preview resolution (17,887 particles), 0.015 s of
+//   settling and 0.06 s with the paddle live (500 steps), balanced slabs.
+//
+// Why bitwise is the right tolerance: a cell is wholly owned or wholly halo on
+// any rank, the cell sort orders each cell by global id, so every neighbour
+// sum adds the same terms in the same order; diagnostics are summed per cell
+// column and then in column order; a gauge is read by the one rank that owns
+// its column. Nothing is left to the order of a reduction across ranks.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path run_dir(const std::string& scene, const std::string& run) { return fs::path(REEFSPH_MPI_RUNS) / scene / run; }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::runtime_error("cannot read " + p.string() + " (did its CTest fixture run?)");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+template <class T>
+std::vector<T> read(hid_t file, const std::string& path, hid_t type) {
+  const hid_t ds = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  if (ds < 0) throw std::runtime_error("no dataset " + path);
+  const hid_t sp = H5Dget_space(ds);
+  const auto n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp));
+  std::vector<T> v(n);
+  if (n > 0 && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    throw std::runtime_error("cannot read " + path);
+  H5Sclose(sp);
+  H5Dclose(ds);
+  return v;
+}
+
+std::vector<std::string> groups(hid_t file) {
+  std::vector<std::string> names;
+  const hid_t g = H5Gopen2(file, "/snapshots", H5P_DEFAULT);
+  H5G_info_t info;
+  H5Gget_info(g, &info);
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    char name[64];
+    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name, H5P_DEFAULT);
+    names.emplace_back(name);
+  }
+  H5Gclose(g);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// Every snapshot of `run` equals the reference's, particle by particle.
+void expect_same_snapshots(const std::string& scene, const std::string& run) {
+  const auto ref_path = (run_dir(scene, "serial") / "snapshots.h5").string();
+  const auto run_path = (run_dir(scene, run) / "snapshots.h5").string();
+  const hid_t a = H5Fopen(ref_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t b = H5Fopen(run_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(a, 0) << ref_path;
+  ASSERT_GE(b, 0) << run_path;
+  const auto ga = groups(a), gb = groups(b);
+  ASSERT_EQ(ga, gb) << "snapshot groups differ";
+  ASSERT_GE(ga.size(), 2u);
+  for (const auto& g : ga) {
+    const std::string base = "/snapshots/" + g + "/";
+    const auto ida = read<std::uint64_t>(a, base + "id", H5T_NATIVE_UINT64);
+    const auto idb = read<std::uint64_t>(b, base + "id", H5T_NATIVE_UINT64);
+    ASSERT_EQ(ida.size(), idb.size()) << g;
+    // Rows are in storage order: sort both by id.
+    auto order = [](const std::vector<std::uint64_t>& id) {
+      std::vector<std::size_t> o(id.size());
+      std::iota(o.begin(), o.end(), 0);
+      std::sort(o.begin(), o.end(), [&](std::size_t i, std::size_t j) { return id[i] < id[j]; });
+      return o;
+    };
+    const auto oa = order(ida), ob = order(idb);
+    for (std::size_t i = 0; i < oa.size(); ++i) ASSERT_EQ(ida[oa[i]], idb[ob[i]]) << g << ": particle sets differ";
+    for (const auto& [field, width] : {std::pair{"position", 2}, {"velocity", 2}, {"density", 1}, {"pressure", 1}}) {
+      const auto va = read<double>(a, base + field, H5T_NATIVE_DOUBLE);
+      const auto vb = read<double>(b, base + field, H5T_NATIVE_DOUBLE);
+      long differ = 0;
+      std::uint64_t first = 0;
+      for (std::size_t i = 0; i < oa.size(); ++i)
+        for (int d = 0; d < width; ++d)
+          if (va[oa[i] * width + d] != vb[ob[i] * width + d]) {
+            if (differ++ == 0) first = ida[oa[i]];
+          }
+      EXPECT_EQ(differ, 0) << g << " " << field << ": " << differ << " values differ, first at particle " << first;
+    }
+  }
+  H5Fclose(a);
+  H5Fclose(b);
+}
+
+nlohmann::json run_json(const std::string& scene, const std::string& run) {
+  return nlohmann::json::parse(slurp(run_dir(scene, run) / "run.json"));
+}
+
+struct Case {
+  std::string scene;
+  int ranks, threads;
+};
+
+// gtest prints a parameter with this (instead of its bytes).
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.scene << " on " << c.ranks << " rank(s) x " << c.threads << " thread(s)";
+}
+
+std::string name_of(const Case& c) { return "np" + std::to_string(c.ranks) + "_t" + std::to_string(c.threads); }
+
+class Equivalence : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Equivalence, SameParticlesDiagnosticsAndGaugesAsOneProcess) {
+  const auto& c = GetParam();
+  const auto run = name_of(c);
+  const auto j = run_json(c.scene, run);
+  ASSERT_EQ(j.at("status"), "completed");
+  ASSERT_EQ(j.at("parallel").at("ranks").get<int>(), c.ranks);
+  ASSERT_EQ(j.at("parallel").at("threads").get<int>(), c.threads);
+  EXPECT_EQ(j.at("timing").at("steps"), run_json(c.scene, "serial").at("timing").at("steps"));
+  expect_same_snapshots(c.scene, run);
+  for (const char* f : {"diagnostics.csv", "gauges.csv", "paddle.csv"}) {
+    const auto ref = run_dir(c.scene, "serial") / f;
+    if (!fs::exists(ref)) continue;
+    EXPECT_EQ(slurp(run_dir(c.scene, run) / f), slurp(ref)) << f << " differs from the one-process run";
+  }
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> v;
+  for (const char* scene : {"dam-break", "reef-tank"})
+    for (int k = 1; k <= 4; ++k)
+      for (int t = 1; t <= 2; ++t) v.push_back({scene, k, t});
+  return v;
+}
+
+INSTANTIATE_TEST_SUITE_P(Runs, Equivalence, ::testing::ValuesIn(cases()), [](const auto& param_info) {
+  auto s = param_info.param.scene;
+  std::replace(s.begin(), s.end(), '-', '_');
+  return s + "_" + name_of(param_info.param);
+});
+
+// The dam-break runs must exercise what the equivalence is about: slab
+// boundaries that moved, and particles that crossed them both ways.
+TEST(Decomposition, DamBreakRunsRebalanceAndMigrateBothWays) {
+  for (int k = 2; k <= 4; ++k) {
+    const auto p = run_json("dam-break", "np" + std::to_string(k) + "_t1").at("parallel");
+    EXPECT_GE(p.at("rebalances").get<long>(), 1) << k << " ranks";
+    EXPECT_GT(p.at("migrated_to_lower_ranks").get<long>(), 0) << k << " ranks";
+    EXPECT_GT(p.at("migrated_to_higher_ranks").get<long>(), 0) << k << " ranks";
+  }
+}
+
+// The bound on the load imbalance (max/mean owned particles over
+// ranks) at 2 and 4 ranks. The reef tank at the preview resolution has 300
+// cell columns of about 60 particles, so column granularity allows about
+// 1.5% at 4 ranks; 1.10 leaves room for the drift between checks. Measured
+// 1.0005 (2 ranks) and 1.005 (4 ranks).
+TEST(Decomposition, ReefTankImbalanceStaysUnderTenPercent) {
+  for (int k : {2, 4}) {
+    const auto text = slurp(run_dir("reef-tank", "np" + std::to_string(k) + "_t1") / "balance.csv");
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    ASSERT_EQ(line, "step,imbalance,imbalance_after,work_imbalance,max_particles,mean_particles,moved");
+    int rows = 0;
+    while (std::getline(in, line)) {
+      const double imbalance = std::stod(line.substr(line.find(',') + 1));
+      EXPECT_LT(imbalance, 1.10) << k << " ranks: " << line;
+      ++rows;
+    }
+    EXPECT_GE(rows, 5) << "too few balance checks in the log";
+  }
+}
+
+}  // namespace
