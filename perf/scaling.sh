@@ -38,7 +38,7 @@ for r in $(seq "$repeats"); do
     [ "$cores" -gt "$(nproc)" ] && policy=passive
     OMP_WAIT_POLICY=$policy mpirun -np "$ranks" --oversubscribe --bind-to none "$bin" run reef-tank --quiet \
       --threads "$threads" --set particles.dp="$dp" --set time.end="$end" --set settle.time="$dt" \
-      --set output.snapshot_interval=0 --set output.diagnostics_interval=0 --out "$tmp/$c" > /dev/null
+      --set output.snapshot_interval=0 --set output.diagnostics_interval=1000 --out "$tmp/$c" > /dev/null
     rates[$c]+="$(/usr/bin/python3 -c "
 import json; d = json.load(open('$tmp/$c/run.json')); t = d['timing']
 print(t['particle_steps_per_second'], t['wall_seconds'], d['derived']['particles'], t['steps'], d['parallel'].get('max_imbalance', 1.0))") "
