@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -63,7 +64,10 @@ int main(int argc, char** argv) {
   std::string scene;
   std::vector<std::string> sets;
   std::string out;
+  // Default threads: OMP_NUM_THREADS, else the cores this process may use,
+  // shared out among the ranks of a launch on the same node.
   int threads = omp_get_max_threads();
+  if (mpi->active() && !std::getenv("OMP_NUM_THREADS")) threads = std::max(1, threads / mpi->local_size());
   bool quiet = false;
 
   auto* run = app.add_subcommand("run", "Run a scene (TOML file or built-in name)");
@@ -71,7 +75,9 @@ int main(int argc, char** argv) {
   run->add_option("--out", out, "output folder (default results/<scene name>)");
   run->add_option("--set", sets, "override a scene key: KEY=VALUE with a dotted key, e.g. particles.dp=0.005")
       ->take_all();
-  run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+  run->add_option("--threads", threads,
+                  "OpenMP threads (default: OMP_NUM_THREADS, else all cores; under mpirun the cores shared among the "
+                  "node's ranks)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress line");
 

@@ -25,6 +25,10 @@ MpiSession::MpiSession(int& argc, char**& argv) {
   active_ = true;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node);
+  MPI_Comm_size(node, &local_size_);
+  MPI_Comm_free(&node);
   if (provided < MPI_THREAD_FUNNELED) {
     if (rank_ == 0) std::fputs("reefsph: error: the MPI library does not provide MPI_THREAD_FUNNELED\n", stderr);
     MPI_Abort(MPI_COMM_WORLD, 1);

@@ -24,6 +24,8 @@ class MpiSession {
   bool active() const { return active_; }
   int rank() const { return rank_; }
   int size() const { return size_; }
+  /// Ranks of this launch on this node (sharing its memory); 1 when inactive.
+  int local_size() const { return local_size_; }
   /// The run's domain: a slab decomposition over every process of the
   /// launch when active (even one), else the one-process SerialDomain.
   std::unique_ptr<Domain> make_domain(const Scene& scene) const;
@@ -32,7 +34,7 @@ class MpiSession {
 
  private:
   bool active_ = false;
-  int rank_ = 0, size_ = 1;
+  int rank_ = 0, size_ = 1, local_size_ = 1;
 };
 
 /// Whether the environment shows an MPI launcher (Open MPI, PMIx, PMI, Slurm).
