@@ -121,6 +121,10 @@ def plot_profile(runs, out):
         ax2.axhline(runs[0]["meta"]["parameters"]["gauges"]["still_level"], color="b", lw=0.5, ls="--")
         ax2.set_ylim(0, 1.2)
         ax2.set_ylabel("bed (m)")
+        # The bed behind the heights (a twin axis is drawn on top by default,
+        # and its fill hid the points over the reef crown).
+        ax.set_zorder(ax2.get_zorder() + 1)
+        ax.patch.set_visible(False)
     ax.set_title("Mean zero up-crossing wave height along the tank")
     fig.tight_layout()
     fig.savefig(out, dpi=130)
