@@ -71,6 +71,10 @@ nlohmann::ordered_json scene_parameters(const Scene& s) {
                  {"reflection_pair", s.gauges.reflection_pair},
                  {"point", gauges}};
   j["run"] = {{"loop", s.run.loop}};
+  j["parallel"] = {{"rebalance_interval", s.parallel.rebalance_interval},
+                   {"rebalance_tolerance", s.parallel.rebalance_tolerance},
+                   {"initial", s.parallel.initial},
+                   {"balance", s.parallel.balance}};
   return j;
 }
 

@@ -213,6 +213,7 @@ ParallelParams ParallelParams::read(Section s) {
   p.rebalance_interval = s.integer("rebalance_interval", 100, {0.0, 1e9, false, false});
   p.rebalance_tolerance = s.real("rebalance_tolerance", 1.03, {1.0, 1e9, false, false});
   p.initial = s.text("initial", "balanced", {"balanced", "equal-width"});
+  p.balance = s.text("balance", "particles", {"particles", "time"});
   return p;
 }
 

@@ -149,6 +149,7 @@ struct ParallelParams {
   long rebalance_interval = 100;      // steps between load-balance checks; 0 = never
   double rebalance_tolerance = 1.03;  // move slab boundaries when max/mean owned particles exceeds this
   std::string initial = "balanced";   // first slabs: "balanced" (equal particles) | "equal-width" (equal columns)
+  std::string balance = "particles";  // what rebalancing equalises: "particles" | "time" (measured compute time)
   static ParallelParams read(Section s);
 };
 

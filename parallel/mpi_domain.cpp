@@ -305,13 +305,26 @@ bool MpiDomain::rebalance(const ParticleSet<2>& ps, long step) {
   r.work_imbalance = imbalance_of(work_all_);
   r.max_particles = *std::max_element(loads.begin(), loads.end());
   r.mean_particles = static_cast<double>(std::accumulate(loads.begin(), loads.end(), 0L)) / size_;
-  if (r.imbalance > params_.rebalance_tolerance) {
-    auto next = balanced_slabs(counts_, size_);
-    const auto next_loads = slab_loads(counts_, next);
-    if (*std::max_element(next_loads.begin(), next_loads.end()) < r.max_particles) {
+  // What is balanced: the particles, or the measured time (each column
+  // costs its particles times its rank's compute seconds per particle, in
+  // nanoseconds). Every rank has the same counts and times: the same split.
+  const bool timed = params_.balance == "time";
+  if (timed) {
+    timed_cost_.resize(counts_.size());
+    for (std::size_t c = 0; c < counts_.size(); ++c) {
+      const auto k = static_cast<std::size_t>(owner_[c]);
+      const double per = loads[k] > 0 ? work_all_[k] / static_cast<double>(loads[k]) : 0.0;
+      timed_cost_[c] = std::llround(static_cast<double>(counts_[c]) * per * 1e9);
+    }
+  }
+  const auto& cost = timed ? timed_cost_ : counts_;
+  if ((timed ? r.work_imbalance : r.imbalance) > params_.rebalance_tolerance) {
+    auto next = balanced_slabs(cost, size_);
+    const auto now_cost = slab_loads(cost, start_), next_cost = slab_loads(cost, next);
+    if (*std::max_element(next_cost.begin(), next_cost.end()) < *std::max_element(now_cost.begin(), now_cost.end())) {
+      r.imbalance_after = imbalance_of(slab_loads(counts_, next));
       set_slabs(std::move(next));
       r.moved = true;
-      r.imbalance_after = imbalance_of(next_loads);
     }
   }
   log_.push_back(r);

@@ -107,7 +107,7 @@ class MpiDomain final : public Domain {
   std::vector<std::uint32_t> inverse_;
   std::vector<double> halo_send_[2], halo_recv_[2];
   // Load balance.
-  std::vector<long> counts_, counts_local_;
+  std::vector<long> counts_, counts_local_, timed_cost_;
   std::vector<double> work_all_;
   std::vector<BalanceRecord> log_;
   Clock::time_point last_check_ = Clock::now();
