@@ -288,7 +288,7 @@ int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain) {
     run["outputs"].push_back("waves.json");
   }
   if (sim.has_wave_maker()) run["outputs"].push_back("paddle.csv");
-  if (domain.ranks() > 1 || dynamic_cast<const MpiDomain*>(&domain)) run["outputs"].push_back("balance.csv");
+  if (dynamic_cast<const MpiDomain*>(&domain)) run["outputs"].push_back("balance.csv");
   run["warnings"] = sim.warnings();
   if (writer)
     for (const auto& w : sim.warnings()) std::cerr << "reefsph: warning: " << w << "\n";
