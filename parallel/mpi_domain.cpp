@@ -34,6 +34,8 @@ double imbalance_of(const std::vector<T>& v) {
 MpiDomain::MpiDomain(MPI_Comm comm, const ParallelParams& params) : comm_(comm), params_(params) {
   check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
   check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
+  nb_[0] = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
+  nb_[1] = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
   send_count_.assign(static_cast<std::size_t>(size_), 0);
   recv_count_ = send_displ_ = recv_displ_ = fill_ = send_count_;
   work_all_.assign(static_cast<std::size_t>(size_), 0.0);
@@ -56,6 +58,25 @@ void MpiDomain::set_slabs(std::vector<int> starts) {
   first_ = start_[static_cast<std::size_t>(rank_)];
   last_ = start_[static_cast<std::size_t>(rank_) + 1];
   boundaries_moved_ = true;
+}
+
+void MpiDomain::swap_counts(const int send[2], int recv[2], int tag) {
+  recv[0] = recv[1] = 0;  // no neighbour: nothing arrives
+  // What goes down arrives at the lower rank from above, and back.
+  check(MPI_Sendrecv(&send[0], 1, MPI_INT, nb_[0], tag, &recv[1], 1, MPI_INT, nb_[1], tag, comm_, MPI_STATUS_IGNORE),
+        "MPI_Sendrecv");
+  check(MPI_Sendrecv(&send[1], 1, MPI_INT, nb_[1], tag, &recv[0], 1, MPI_INT, nb_[0], tag, comm_, MPI_STATUS_IGNORE),
+        "MPI_Sendrecv");
+}
+
+void MpiDomain::swap_data(const double* const send[2], const int send_n[2], double* const recv[2], const int recv_n[2],
+                          MPI_Datatype type, int tag) {
+  MPI_Request req[4];
+  for (int s = 0; s < 2; ++s) {
+    check(MPI_Irecv(recv[s], recv_n[s], type, nb_[s], tag, comm_, &req[s]), "MPI_Irecv");
+    check(MPI_Isend(send[s], send_n[s], type, nb_[s], tag, comm_, &req[2 + s]), "MPI_Isend");
+  }
+  check(MPI_Waitall(4, req, MPI_STATUSES_IGNORE), "MPI_Waitall");
 }
 
 void MpiDomain::decompose(const Grid<2>& grid, ParticleSet<2>& ps) {
@@ -141,31 +162,18 @@ void MpiDomain::migrate(ParticleSet<2>& ps) {
   boundaries_moved_ = false;
   if (!general) {
     CommTimer t(*this);
-    const int nb[2] = {rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL, rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL};
-    int send_n[2] = {0, 0}, recv_n[2] = {0, 0}, displ[2] = {0, 0};
+    int send_n[2] = {0, 0}, recv_n[2] = {0, 0};
+    const double* send[2] = {send_buf_.data(), send_buf_.data()};
     for (int s = 0; s < 2; ++s)
-      if (nb[s] != MPI_PROC_NULL) {
-        send_n[s] = send_count_[static_cast<std::size_t>(nb[s])];
-        displ[s] = send_displ_[static_cast<std::size_t>(nb[s])];
+      if (nb_[s] != MPI_PROC_NULL) {
+        send_n[s] = send_count_[static_cast<std::size_t>(nb_[s])];
+        send[s] += static_cast<std::size_t>(send_displ_[static_cast<std::size_t>(nb_[s])]) * kW;
       }
-    check(MPI_Sendrecv(&send_n[0], 1, MPI_INT, nb[0], kTagMigrate, &recv_n[1], 1, MPI_INT, nb[1], kTagMigrate, comm_,
-                       MPI_STATUS_IGNORE),
-          "MPI_Sendrecv");
-    check(MPI_Sendrecv(&send_n[1], 1, MPI_INT, nb[1], kTagMigrate, &recv_n[0], 1, MPI_INT, nb[0], kTagMigrate, comm_,
-                       MPI_STATUS_IGNORE),
-          "MPI_Sendrecv");
+    swap_counts(send_n, recv_n, kTagMigrate);
     total_recv = recv_n[0] + recv_n[1];
     recv_buf_.resize(static_cast<std::size_t>(total_recv) * kW);
-    MPI_Request req[4];
-    check(MPI_Irecv(recv_buf_.data(), recv_n[0], particle_, nb[0], kTagMigrate, comm_, &req[0]), "MPI_Irecv");
-    check(MPI_Irecv(recv_buf_.data() + static_cast<std::size_t>(recv_n[0]) * kW, recv_n[1], particle_, nb[1],
-                    kTagMigrate, comm_, &req[1]),
-          "MPI_Irecv");
-    for (int s = 0; s < 2; ++s)
-      check(MPI_Isend(send_buf_.data() + static_cast<std::size_t>(displ[s]) * kW, send_n[s], particle_, nb[s],
-                      kTagMigrate, comm_, &req[2 + s]),
-            "MPI_Isend");
-    check(MPI_Waitall(4, req, MPI_STATUSES_IGNORE), "MPI_Waitall");
+    double* const recv[2] = {recv_buf_.data(), recv_buf_.data() + static_cast<std::size_t>(recv_n[0]) * kW};
+    swap_data(send, send_n, recv, recv_n, particle_, kTagMigrate);
   } else {
     CommTimer t(*this);
     check(MPI_Alltoall(send_count_.data(), 1, MPI_INT, recv_count_.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
@@ -186,15 +194,13 @@ void MpiDomain::migrate(ParticleSet<2>& ps) {
 
 void MpiDomain::build_halo(ParticleSet<2>& ps) {
   const std::size_t n = ps.owned();
-  const int lower = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
-  const int upper = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
   export_[0].clear();
   export_[1].clear();
   const auto x = ps.x(0);
   for (std::size_t i = 0; i < n; ++i) {
     const int c = column_of(x[i]);
-    if (lower != MPI_PROC_NULL && c == first_) export_[0].push_back(static_cast<std::uint32_t>(i));
-    if (upper != MPI_PROC_NULL && c == last_ - 1) export_[1].push_back(static_cast<std::uint32_t>(i));
+    if (nb_[0] != MPI_PROC_NULL && c == first_) export_[0].push_back(static_cast<std::uint32_t>(i));
+    if (nb_[1] != MPI_PROC_NULL && c == last_ - 1) export_[1].push_back(static_cast<std::uint32_t>(i));
   }
   for (int s = 0; s < 2; ++s) {
     auto& buf = halo_send_[s];
@@ -203,25 +209,12 @@ void MpiDomain::build_halo(ParticleSet<2>& ps) {
   }
   {
     CommTimer t(*this);
-    int send_n[2] = {static_cast<int>(export_[0].size()), static_cast<int>(export_[1].size())};
-    import_n_[0] = import_n_[1] = 0;
-    // What goes down arrives at the lower rank from above, and back.
-    check(MPI_Sendrecv(&send_n[0], 1, MPI_INT, lower, kTagCount, &import_n_[1], 1, MPI_INT, upper, kTagCount, comm_,
-                       MPI_STATUS_IGNORE),
-          "MPI_Sendrecv");
-    check(MPI_Sendrecv(&send_n[1], 1, MPI_INT, upper, kTagCount, &import_n_[0], 1, MPI_INT, lower, kTagCount, comm_,
-                       MPI_STATUS_IGNORE),
-          "MPI_Sendrecv");
+    const int send_n[2] = {static_cast<int>(export_[0].size()), static_cast<int>(export_[1].size())};
+    swap_counts(send_n, import_n_, kTagCount);
     for (int s = 0; s < 2; ++s) halo_recv_[s].resize(static_cast<std::size_t>(import_n_[s]) * kW);
-    MPI_Request req[4];
-    const int nb[2] = {lower, upper};
-    for (int s = 0; s < 2; ++s) {
-      check(MPI_Irecv(halo_recv_[s].data(), import_n_[s] * kW, MPI_DOUBLE, nb[s], kTagHalo, comm_, &req[s]),
-            "MPI_Irecv");
-      check(MPI_Isend(halo_send_[s].data(), send_n[s] * kW, MPI_DOUBLE, nb[s], kTagHalo, comm_, &req[2 + s]),
-            "MPI_Isend");
-    }
-    check(MPI_Waitall(4, req, MPI_STATUSES_IGNORE), "MPI_Waitall");
+    const double* const send[2] = {halo_send_[0].data(), halo_send_[1].data()};
+    double* const recv[2] = {halo_recv_[0].data(), halo_recv_[1].data()};
+    swap_data(send, send_n, recv, import_n_, particle_, kTagHalo);
   }
   const std::size_t halo = static_cast<std::size_t>(import_n_[0] + import_n_[1]);
   ps.resize(n + halo);
@@ -256,17 +249,12 @@ void MpiDomain::refresh_halo(ParticleSet<2>& ps, std::span<const int> fields) {
   }
   {
     CommTimer t(*this);
-    const int nb[2] = {rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL, rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL};
-    MPI_Request req[4];
     const int w = static_cast<int>(nf);
-    for (int s = 0; s < 2; ++s) {
-      check(MPI_Irecv(halo_recv_[s].data(), import_n_[s] * w, MPI_DOUBLE, nb[s], kTagField, comm_, &req[s]),
-            "MPI_Irecv");
-      check(MPI_Isend(halo_send_[s].data(), static_cast<int>(export_[s].size()) * w, MPI_DOUBLE, nb[s], kTagField,
-                      comm_, &req[2 + s]),
-            "MPI_Isend");
-    }
-    check(MPI_Waitall(4, req, MPI_STATUSES_IGNORE), "MPI_Waitall");
+    const int send_n[2] = {static_cast<int>(export_[0].size()) * w, static_cast<int>(export_[1].size()) * w};
+    const int recv_n[2] = {import_n_[0] * w, import_n_[1] * w};
+    const double* const send[2] = {halo_send_[0].data(), halo_send_[1].data()};
+    double* const recv[2] = {halo_recv_[0].data(), halo_recv_[1].data()};
+    swap_data(send, send_n, recv, recv_n, MPI_DOUBLE, kTagField);
   }
   std::size_t k = 0;
   for (int s = 0; s < 2; ++s)

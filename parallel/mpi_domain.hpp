@@ -80,6 +80,12 @@ class MpiDomain final : public Domain {
   };
 
   int column_of(double x) const { return grid_.coord(0, x); }
+  /// Swap one count with each neighbour: recv[s] is what neighbour s sent.
+  void swap_counts(const int send[2], int recv[2], int tag);
+  /// Send send_n[s] items of `type` from send[s] to neighbour s while
+  /// receiving recv_n[s] from it into recv[s], both sides at once.
+  void swap_data(const double* const send[2], const int send_n[2], double* const recv[2], const int recv_n[2],
+                 MPI_Datatype type, int tag);
   void set_slabs(std::vector<int> starts);
   void migrate(ParticleSet<2>& ps);
   void build_halo(ParticleSet<2>& ps);
@@ -90,6 +96,7 @@ class MpiDomain final : public Domain {
   MPI_Datatype particle_ = MPI_DATATYPE_NULL;  // one packed particle (ParticleSet::kPacked doubles)
   ParallelParams params_;
   int rank_ = 0, size_ = 1;
+  int nb_[2] = {MPI_PROC_NULL, MPI_PROC_NULL};  // neighbours: [0] rank - 1, [1] rank + 1 (MPI_PROC_NULL at the ends)
   Grid<2> grid_;
   std::vector<int> start_;        // slab starts, size_ + 1
   std::vector<int> owner_;        // rank of every cell column
