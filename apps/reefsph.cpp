@@ -11,7 +11,7 @@
 
 #include "apps/run_driver.hpp"
 #include "apps/scene_report.hpp"
-#include "core/simulation.hpp"
+#include "core/run/simulation.hpp"
 #include "parallel/mpi_session.hpp"
 
 using namespace reefsph;

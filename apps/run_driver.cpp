@@ -13,7 +13,7 @@
 #include <optional>
 
 #include "apps/scene_report.hpp"
-#include "core/simulation.hpp"
+#include "core/run/simulation.hpp"
 #include "parallel/mpi_domain.hpp"
 #include "parallel/snapshot_writer.hpp"
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <string>
 
-#include "core/domain.hpp"
-#include "core/scene.hpp"
+#include "core/run/domain.hpp"
+#include "core/scene/scene.hpp"
 
 namespace reefsph {
 

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/scene.hpp"
-#include "core/simulation.hpp"
+#include "core/scene/scene.hpp"
+#include "core/run/simulation.hpp"
 
 namespace reefsph {
 

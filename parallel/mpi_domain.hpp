@@ -27,8 +27,8 @@
 #include <chrono>
 #include <vector>
 
-#include "core/domain.hpp"
-#include "core/scene.hpp"
+#include "core/run/domain.hpp"
+#include "core/scene/scene.hpp"
 
 namespace reefsph {
 

@@ -8,8 +8,8 @@
 
 #include <memory>
 
-#include "core/domain.hpp"
-#include "core/scene.hpp"
+#include "core/run/domain.hpp"
+#include "core/scene/scene.hpp"
 
 namespace reefsph {
 

@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "core/domain.hpp"
-#include "core/state.hpp"
+#include "core/run/domain.hpp"
+#include "core/run/state.hpp"
 
 namespace reefsph {
 

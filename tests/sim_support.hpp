@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/scene.hpp"
-#include "core/simulation.hpp"
+#include "core/scene/scene.hpp"
+#include "core/run/simulation.hpp"
 
 namespace reefsph::testing {
 

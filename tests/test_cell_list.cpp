@@ -9,9 +9,9 @@
 #include <set>
 #include <utility>
 
-#include "core/cell_list.hpp"
-#include "core/kernels.hpp"
-#include "core/pair_loop.hpp"
+#include "core/particles/cell_list.hpp"
+#include "core/physics/kernels.hpp"
+#include "core/physics/pair_loop.hpp"
 
 using namespace reefsph;
 

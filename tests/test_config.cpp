@@ -2,7 +2,7 @@
 // value; overrides apply; built-in scenes are valid.
 #include <gtest/gtest.h>
 
-#include "core/scene.hpp"
+#include "core/scene/scene.hpp"
 
 using namespace reefsph;
 

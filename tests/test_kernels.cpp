@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/kernels.hpp"
+#include "core/physics/kernels.hpp"
 
 using namespace reefsph;
 

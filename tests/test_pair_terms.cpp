@@ -6,10 +6,10 @@
 #include <cmath>
 #include <random>
 
-#include "core/cell_list.hpp"
-#include "core/kernels.hpp"
-#include "core/neighbour_list.hpp"
-#include "core/pair_loop.hpp"
+#include "core/particles/cell_list.hpp"
+#include "core/physics/kernels.hpp"
+#include "core/particles/neighbour_list.hpp"
+#include "core/physics/pair_loop.hpp"
 
 using namespace reefsph;
 

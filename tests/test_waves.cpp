@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/waves.hpp"
+#include "core/waves/waves.hpp"
 
 using namespace reefsph;
 

@@ -27,7 +27,7 @@
 #include <algorithm>
 #include <tuple>
 
-#include "core/vec.hpp"
+#include "core/geometry/vec.hpp"
 
 namespace reefsph {
 

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "core/cell_list.hpp"
-#include "core/vec.hpp"
+#include "core/particles/cell_list.hpp"
+#include "core/geometry/vec.hpp"
 
 namespace reefsph {
 

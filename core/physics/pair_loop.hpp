@@ -16,8 +16,8 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "core/cell_list.hpp"
-#include "core/pair_terms.hpp"
+#include "core/particles/cell_list.hpp"
+#include "core/physics/pair_terms.hpp"
 
 namespace reefsph {
 

@@ -1,5 +1,5 @@
 /// \file config.cpp
-#include "core/config.hpp"
+#include "core/scene/config.hpp"
 
 #include <cmath>
 #include <fstream>

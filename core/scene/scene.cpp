@@ -1,5 +1,5 @@
 /// \file scene.cpp
-#include "core/scene.hpp"
+#include "core/scene/scene.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 /// \file waves.cpp
-#include "core/waves.hpp"
+#include "core/waves/waves.hpp"
 
 #include <algorithm>
 #include <cmath>

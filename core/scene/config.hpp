@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "core/vec.hpp"
+#include "core/geometry/vec.hpp"
 
 namespace reefsph {
 

@@ -1,5 +1,5 @@
 /// \file lattice.cpp
-#include "core/lattice.hpp"
+#include "core/geometry/lattice.hpp"
 
 #include <algorithm>
 #include <cmath>

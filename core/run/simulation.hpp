@@ -7,14 +7,14 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/cell_list.hpp"
-#include "core/domain.hpp"
-#include "core/kernels.hpp"
-#include "core/scene.hpp"
-#include "core/scheme.hpp"
-#include "core/state.hpp"
-#include "core/walls.hpp"
-#include "core/waves.hpp"
+#include "core/particles/cell_list.hpp"
+#include "core/run/domain.hpp"
+#include "core/physics/kernels.hpp"
+#include "core/scene/scene.hpp"
+#include "core/physics/scheme.hpp"
+#include "core/run/state.hpp"
+#include "core/geometry/walls.hpp"
+#include "core/waves/waves.hpp"
 
 namespace reefsph {
 

@@ -1,13 +1,13 @@
 /// \file simulation.cpp
-#include "core/simulation.hpp"
+#include "core/run/simulation.hpp"
 
 #include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "core/gauges.hpp"
-#include "core/lattice.hpp"
+#include "core/waves/gauges.hpp"
+#include "core/geometry/lattice.hpp"
 
 namespace reefsph {
 

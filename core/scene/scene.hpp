@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "core/config.hpp"
-#include "core/vec.hpp"
-#include "core/walls.hpp"
+#include "core/scene/config.hpp"
+#include "core/geometry/vec.hpp"
+#include "core/geometry/walls.hpp"
 
 namespace reefsph {
 

@@ -3,7 +3,7 @@
 /// exactly what `reefsph run NAME` runs.
 #include <string>
 
-#include "core/scene.hpp"
+#include "core/scene/scene.hpp"
 
 namespace reefsph {
 

@@ -1,6 +1,6 @@
 /// \file walls.cpp
 /// Repulsive-layer walls, eq. (13). See walls.hpp.
-#include "core/walls.hpp"
+#include "core/geometry/walls.hpp"
 
 #include <algorithm>
 #include <cmath>

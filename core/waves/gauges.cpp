@@ -1,5 +1,5 @@
 /// \file gauges.cpp
-#include "core/gauges.hpp"
+#include "core/waves/gauges.hpp"
 
 #include <algorithm>
 #include <limits>

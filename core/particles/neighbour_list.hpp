@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/pair_loop.hpp"
+#include "core/physics/pair_loop.hpp"
 
 namespace reefsph {
 

@@ -2,14 +2,14 @@
 /// The "improved" scheme (Wendland C2, eq. (5), symplectic Euler, sec. 2.2)
 /// and the "conventional" one (cubic spline, eq. (7)+(8), leap-frog), built
 /// from the pair terms of pair_terms.hpp and the shared passes below.
-#include "core/scheme.hpp"
+#include "core/physics/scheme.hpp"
 
 #include <array>
 #include <cmath>
 
-#include "core/kernels.hpp"
-#include "core/neighbour_list.hpp"
-#include "core/pair_terms.hpp"
+#include "core/physics/kernels.hpp"
+#include "core/particles/neighbour_list.hpp"
+#include "core/physics/pair_terms.hpp"
 
 namespace reefsph {
 

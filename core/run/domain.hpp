@@ -20,8 +20,8 @@
 #include <span>
 #include <string>
 
-#include "core/cell_list.hpp"
-#include "core/particles.hpp"
+#include "core/particles/cell_list.hpp"
+#include "core/particles/particles.hpp"
 
 namespace reefsph {
 

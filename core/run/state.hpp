@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "core/particles.hpp"
+#include "core/particles/particles.hpp"
 
 namespace reefsph {
 

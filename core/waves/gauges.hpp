@@ -8,9 +8,9 @@
 
 #include <cmath>
 
-#include "core/cell_list.hpp"
-#include "core/kernels.hpp"
-#include "core/particles.hpp"
+#include "core/particles/cell_list.hpp"
+#include "core/physics/kernels.hpp"
+#include "core/particles/particles.hpp"
 
 namespace reefsph {
 
