@@ -18,3 +18,12 @@ target_link_libraries(reefsph_app PUBLIC reefsph::core reefsph::parallel nlohman
 add_executable(reefsph reefsph.cpp)
 target_link_libraries(reefsph PRIVATE reefsph_app CLI11::CLI11 reefsph_warnings)
 target_compile_definitions(reefsph PRIVATE REEFSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# docs/scenes.md is generated from docs/scenes.md.in and the key tables;
+# `cmake --build --preset release --target scene-reference` rewrites it, and
+# the test SceneReference.IsCurrent fails when it is stale.
+add_executable(reefsph-scene-reference scene_reference.cpp)
+target_link_libraries(reefsph-scene-reference PRIVATE reefsph::core reefsph_warnings)
+add_custom_target(scene-reference
+  COMMAND reefsph-scene-reference ${PROJECT_SOURCE_DIR}/docs/scenes.md.in ${PROJECT_SOURCE_DIR}/docs/scenes.md
+  COMMENT "Writing docs/scenes.md")

@@ -135,11 +135,12 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("check")) {
       SerialDomain domain;
       Simulation sim(sc, domain, Threading::serial);
-      nlohmann::ordered_json j = scene_parameters(sc);
-      j["derived"] = derived_values(sim);
+      // Every resolved parameter as TOML, then the derived values.
+      Report r = scene_report(sc);
+      r.tables.emplace_back("derived", derived_values(sim));
       std::cout << "# " << sc.source << ": valid\n";
       for (const auto& w : sim.warnings()) std::cout << "# warning: " << w << "\n";
-      std::cout << as_text(j);
+      std::cout << toml_text(r);
       return kSuccess;
     }
     RunOptions opt;
@@ -150,7 +151,7 @@ int main(int argc, char** argv) {
     omp_set_num_threads(threads);
     const auto domain = mpi->make_domain(sc);
     if (!quiet && lead) {
-      std::cerr << "reefsph: " << sc.name << " (" << sc.scheme.name << ") -> " << opt.out.string();
+      std::cerr << "reefsph: " << sc.name << " (" << name_of(sc.scheme.name) << ") -> " << opt.out.string();
       if (mpi->active()) std::cerr << " on " << domain->ranks() << " MPI rank(s) x " << threads << " thread(s)";
       std::cerr << "\n";
     }

@@ -127,7 +127,7 @@ class WaveRecorder {
     nlohmann::ordered_json j;
     const auto& w = sc_.wave;
     if (w.enabled) {
-      j["target"] = {{"case", w.case_name},
+      j["target"] = {{"case", name_of(w.wave_case)},
                      {"height", w.height},
                      {"period", w.period},
                      {"depth", w.depth},
@@ -279,8 +279,8 @@ int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain) {
   run["code_version"] = code_version();
   run["command"] = opt.command_line;
   run["started"] = utc_now();
-  run["parameters"] = scene_parameters(scene);
-  run["derived"] = derived_values(sim);
+  run["parameters"] = to_json(scene_report(scene));
+  run["derived"] = to_json(derived_values(sim));
   run["parallel"] = parallel_summary(domain, opt.threads, scene);
   run["outputs"] = {"run.json", "diagnostics.csv", "snapshots.h5", "snapshots.xdmf"};
   if (!scene.gauges.points.empty()) {

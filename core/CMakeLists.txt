@@ -7,6 +7,7 @@ add_library(reefsph_core STATIC
   run/simulation.cpp
   scene/builtin_scenes.cpp
   scene/config.cpp
+  scene/keys.cpp
   scene/scene.cpp
   waves/gauges.cpp
   waves/waves.cpp

@@ -89,7 +89,7 @@ void MpiDomain::decompose(const Grid<2>& grid, ParticleSet<2>& ps) {
   counts_local_ = counts_;
   // Every rank holds the same initial particles: the same counts, the same slabs.
   for (std::size_t i = 0; i < ps.size(); ++i) ++counts_[static_cast<std::size_t>(column_of(ps.x(0)[i]))];
-  if (params_.initial == "equal-width") {
+  if (params_.initial == InitialSlabs::equal_width) {
     // Deliberately blind to where the particles are (to exercise the balancer).
     const std::vector<long> flat(static_cast<std::size_t>(ncol), 0L);
     set_slabs(balanced_slabs(flat, size_));
@@ -296,7 +296,7 @@ bool MpiDomain::rebalance(const ParticleSet<2>& ps, long step) {
   // What is balanced: the particles, or the measured time (each column
   // costs its particles times its rank's compute seconds per particle, in
   // nanoseconds). Every rank has the same counts and times: the same split.
-  const bool timed = params_.balance == "time";
+  const bool timed = params_.balance == BalanceBy::time;
   if (timed) {
     timed_cost_.resize(counts_.size());
     for (std::size_t c = 0; c < counts_.size(); ++c) {

@@ -7,6 +7,7 @@ add_library(reefsph_testing INTERFACE)
 target_link_libraries(reefsph_testing INTERFACE reefsph::core GTest::gtest GTest::gtest_main reefsph_warnings)
 target_compile_definitions(reefsph_testing INTERFACE
   REEFSPH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  REEFSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   REEFSPH_BINARY="$<TARGET_FILE:reefsph>")
 
 function(reefsph_test name)

@@ -2,6 +2,9 @@
 // value; overrides apply; built-in scenes are valid.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "core/scene/scene.hpp"
 
 using namespace reefsph;
@@ -32,7 +35,7 @@ std::string error_of(const std::string& text, const std::vector<std::string>& se
 TEST(Config, MinimalSceneTakesDefaults) {
   Config c = Config::from_string(kMinimal, "my.toml");
   const Scene s = read_scene(c);
-  EXPECT_EQ(s.scheme.name, "improved");
+  EXPECT_EQ(s.scheme.name, SchemeKind::improved);
   EXPECT_EQ(s.scheme.shepard_interval, 20);
   EXPECT_DOUBLE_EQ(s.h(), 0.0125);
   EXPECT_DOUBLE_EQ(s.fluid.c0, 50.0);
@@ -96,7 +99,7 @@ TEST(Config, OverridesApply) {
   const Scene s = read_scene(c);
   EXPECT_DOUBLE_EQ(s.particles.dp, 0.005);
   EXPECT_DOUBLE_EQ(s.fluid.c0, 20.0);
-  EXPECT_EQ(s.scheme.name, "conventional");
+  EXPECT_EQ(s.scheme.name, SchemeKind::conventional);
   EXPECT_THROW(c.set("no-equals-sign"), InputError);
 }
 
@@ -115,4 +118,58 @@ TEST(Config, OnPaddleGaugeNeedsAWaveMaker) {
       error_of(std::string(kMinimal) + "[[gauges.point]]\nname = \"W1\"\nx = 0.0\non_paddle = true\n");
   EXPECT_NE(e.find("gauges.point[0].on_paddle"), std::string::npos) << e;
   EXPECT_NE(e.find("wave maker"), std::string::npos) << e;
+}
+
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+TEST(SceneReference, IsCurrent) {
+  // docs/scenes.md is generated from its template and the key tables; a key
+  // added, renamed or re-defaulted without regenerating it fails here
+  // (`cmake --build --preset release --target scene-reference`).
+  const std::string tmpl = slurp(std::string(REEFSPH_SOURCE_DIR) + "/docs/scenes.md.in");
+  ASSERT_FALSE(tmpl.empty());
+  EXPECT_EQ(scene_reference(tmpl), slurp(std::string(REEFSPH_SOURCE_DIR) + "/docs/scenes.md"));
+  EXPECT_THROW(scene_reference("@keys no-such-section@\n"), std::invalid_argument);
+}
+
+TEST(SceneReport, EveryKeyOfATableIsReportedAndReadsBack) {
+  // The report of a scene is TOML that reads back to the same values: every
+  // key of every table appears once, with its resolved value.
+  Config c = open_scene("reef-tank", {"scheme.name=conventional", "parallel.initial=equal-width"});
+  const Scene s = read_scene(c);
+  const Report r = scene_report(s);
+  const toml::table t = toml::parse(toml_text(r));
+  EXPECT_EQ(t["scheme"]["name"].value<std::string>(), "conventional");
+  EXPECT_EQ(t["scheme"]["shepard_interval"].value<long>(), 0);
+  EXPECT_EQ(t["parallel"]["initial"].value<std::string>(), "equal-width");
+  EXPECT_EQ(t["wave"]["case"].value<std::string>(), "A4");
+  EXPECT_EQ(t["particles"]["dp"].value<double>(), s.particles.dp);
+  EXPECT_EQ(t["time"].as_table()->size(), TimeParams::keys().size());
+  EXPECT_EQ(t["scheme"].as_table()->size(), SchemeParams::keys().size());
+  EXPECT_EQ(t["wave"].as_table()->size(), WaveParams::keys().size());
+  // Array gauges sit on round positions: no binary noise (0.1 + 2 x 0.1).
+  bool found = false;
+  for (const auto& g : s.gauges.points)
+    if (g.name == "x=0.300") {
+      found = true;
+      EXPECT_EQ(g.x, 0.3);
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST(SceneReport, ValuesPrintInTheirShortestExactForm) {
+  EXPECT_EQ(toml_text(Value(0.1)), "0.1");
+  EXPECT_EQ(toml_text(Value(50.0)), "50.0");  // a TOML float needs its point
+  EXPECT_EQ(toml_text(Value(1e-5)), "1e-05");
+  EXPECT_EQ(toml_text(Value(20L)), "20");
+  EXPECT_EQ(toml_text(Value(std::string("a \"b\""))), "\"a \\\"b\\\"\"");
+  EXPECT_EQ(toml_text(Value(std::vector<Vec2>{Vec2(0.0, 0.5), Vec2(1.0, 0.0)})), "[[0.0, 0.5], [1.0, 0.0]]");
+  EXPECT_EQ(toml::parse("v = " + toml_text(Value(0.1 + 0.2)))["v"].value<double>(), 0.1 + 0.2);
 }

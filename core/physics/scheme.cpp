@@ -52,7 +52,7 @@ void shepard(StepContext& ctx, const Kernel& k) {
   PS& ps = ctx.state.particles;
   auto work = ps.work();
   auto store = [&](std::size_t a, const Accumulator<D>& acc) { work[a] = acc.num / acc.den; };
-  if (ctx.scene.scheme.shepard_correction == "hydrostatic") {
+  if (ctx.scene.scheme.shepard_correction == ShepardCorrection::hydrostatic) {
     const HydrostaticShepardSums<D> t{ctx.scene.fluid.rho0, ctx.scene.fluid.c0, ctx.gravity};
     run_pass(ctx, k, TermList<D, HydrostaticShepardSums<D>>{{t}}, store);
   } else {
@@ -113,7 +113,7 @@ void continuity_pass(StepContext& ctx, const Kernel& k, Store&& store, const Nei
     else
       run_pass(ctx, k, terms, store);
   };
-  if (sp.density_diffusion == "fourtakas") {
+  if (sp.density_diffusion == DiffusionKind::fourtakas) {
     const DensityDiffusion<D> dd{sp.diffusion_delta, k.h, ctx.scene.fluid.c0, ctx.scene.fluid.rho0, ctx.gravity};
     go(TermList<D, Continuity<D>, DensityDiffusion<D>>{{Continuity<D>{}, dd}});
   } else {
@@ -135,6 +135,9 @@ class ImprovedScheme final : public Scheme {
     list_.reserve(0, 28);
   }
   const char* name() const override { return "improved"; }
+  const char* kernel_name() const override { return "wendland-c2"; }
+  const char* integrator_name() const override { return "symplectic-euler"; }
+  double support() const override { return kernel_.support(); }
 
   void step(StepContext& ctx) override {
     PS& ps = ctx.state.particles;
@@ -195,6 +198,9 @@ class ConventionalScheme final : public Scheme {
                    LaminarViscosity<D>{s.scheme.xi, s.scheme.viscosity, s.scheme.eta2_over_h2 * s.h() * s.h()},
                    Continuity<D>{}}} {}
   const char* name() const override { return "conventional"; }
+  const char* kernel_name() const override { return "cubic-spline"; }
+  const char* integrator_name() const override { return "leap-frog"; }
+  double support() const override { return kernel_.support(); }
 
   void step(StepContext& ctx) override {
     PS& ps = ctx.state.particles;
@@ -210,7 +216,7 @@ class ConventionalScheme final : public Scheme {
       force(a, acc);
       drho[a] = acc.drho;
     };
-    if (sp.density_diffusion == "fourtakas") {
+    if (sp.density_diffusion == DiffusionKind::fourtakas) {
       const DensityDiffusion<D> dd{sp.diffusion_delta, kernel_.h, ctx.scene.fluid.c0, ctx.scene.fluid.rho0,
                                    ctx.gravity};
       const auto& [pr, av, lv, co] = momentum_.terms;
@@ -250,10 +256,13 @@ class ConventionalScheme final : public Scheme {
 }  // namespace
 
 std::unique_ptr<Scheme> make_scheme(const Scene& scene) {
-  if (scene.scheme.name == "improved") return std::make_unique<ImprovedScheme>(scene);
-  if (scene.scheme.name == "conventional") return std::make_unique<ConventionalScheme>(scene);
-  throw InputError(scene.source + ": scheme.name = \"" + scene.scheme.name +
-                   "\": must be \"improved\" or \"conventional\"");
+  switch (scene.scheme.name) {
+    case SchemeKind::improved:
+      return std::make_unique<ImprovedScheme>(scene);
+    case SchemeKind::conventional:
+      return std::make_unique<ConventionalScheme>(scene);
+  }
+  throw std::logic_error("make_scheme: unknown scheme");
 }
 
 }  // namespace reefsph

@@ -40,6 +40,11 @@ class Scheme {
  public:
   virtual ~Scheme() = default;
   virtual const char* name() const = 0;
+  virtual const char* kernel_name() const = 0;
+  virtual const char* integrator_name() const = 0;
+  /// Radius of the kernel's support, m: the reach of every pair pass, and so
+  /// the side of the neighbour-search cells.
+  virtual double support() const = 0;
   /// Advance the state by one time step of ctx.dt. On entry the particles
   /// are sorted into ctx.cells at the current positions and the halo is
   /// complete (Simulation::step does that).

@@ -26,9 +26,9 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
     throw InputError(scene_.source + ": water: the [[water]] regions hold no lattice point at dp = " +
                      std::to_string(scene_.particles.dp) + " m");
   // Domain box: explicit, or everything the scene draws plus a margin.
-  if (scene_.domain.explicit_box) {
-    box_lo_ = scene_.domain.min;
-    box_hi_ = scene_.domain.max;
+  if (scene_.domain.explicit_box()) {
+    box_lo_ = *scene_.domain.min;
+    box_hi_ = *scene_.domain.max;
   } else {
     box_lo_ = Vec2::Constant(std::numeric_limits<double>::infinity());
     box_hi_ = -box_lo_;
@@ -38,7 +38,7 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
         box_lo_ = box_lo_.cwiseMin(q);
         box_hi_ = box_hi_.cwiseMax(q);
       }
-    const double margin = 4.0 * scene_.h();
+    const double margin = 2.0 * scheme_->support();
     box_lo_.array() -= margin;
     box_hi_.array() += margin;
   }
@@ -54,7 +54,7 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
     wave_K_ = reefsph::wave_number(target_.omega(), w.depth, scene_.fluid.g);
     wave_A_ = piston_transfer(wave_K_, w.depth);
   }
-  const double cell = 2.0 * scene_.h();  // kernel support
+  const double cell = scheme_->support();  // one cell side per kernel support
   const Vec2 lo = box_lo_ - Vec2::Constant(cell), hi = box_hi_ + Vec2::Constant(cell);
   const auto grid = Grid<2>::cover(lo, hi, cell);
   if (grid.n[0] < domain_.ranks())
@@ -183,7 +183,7 @@ void Simulation::step() {
                   domain_,
                   scene_,
                   threading_,
-                  scene_.run.loop == "reference",
+                  scene_.run.loop == PairLoopKind::reference,
                   dt_,
                   Vec2(0.0, -scene_.fluid.g)};
   scheme_->step(ctx);

@@ -7,18 +7,20 @@
 
 namespace reefsph {
 
-std::string Range::describe() const {
+std::string Range::text() const {
   std::ostringstream s;
   const bool lo_inf = std::isinf(lo), hi_inf = std::isinf(hi);
   if (!lo_inf && hi_inf) {
-    s << "must be " << (lo_open ? "> " : ">= ") << lo;
+    s << (lo_open ? "> " : ">= ") << lo;
   } else if (lo_inf && !hi_inf) {
-    s << "must be " << (hi_open ? "< " : "<= ") << hi;
-  } else {
-    s << "must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
+    s << (hi_open ? "< " : "<= ") << hi;
+  } else if (!lo_inf && !hi_inf) {
+    s << "in " << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
   }
   return s.str();
 }
+
+std::string Range::describe() const { return "must be " + text(); }
 
 std::string to_text(const toml::node& n) {
   std::ostringstream s;

@@ -35,8 +35,12 @@ struct Range {
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
   static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
   static Range between(double a, double b) { return {a, b, false, false}; }
+  static Range at_least(double a) { return {a, std::numeric_limits<double>::infinity(), false, false}; }
   bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
+  /// "must be > 0", for messages.
   std::string describe() const;
+  /// "> 0", "in [0.5, 3]", for the reference; empty when unbounded.
+  std::string text() const;
 };
 
 class Config;

@@ -1,177 +1,335 @@
 /// \file scene.cpp
+/// The scene's key tables (one declaration per key: default, range, unit,
+/// help) and the readers that add what a table cannot say: checks across
+/// keys, defaults taken from other sections, and the gauge array.
 #include "core/scene/scene.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <stdexcept>
 
 namespace reefsph {
 
-TimeParams TimeParams::read(Section s) {
-  TimeParams p;
-  p.end = s.real("end", std::nullopt, Range::positive());
-  p.dt_factor = s.real("dt_factor", 0.1, {0.0, 1.0, true, false});
-  return p;
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const Range kPositive = Range::positive();
+const Range kNonNegative = Range::non_negative();
+const Range kAny{};
+}  // namespace
+
+const std::vector<Key<Scene>>& Scene::keys() {
+  static const std::vector<Key<Scene>> k{
+      text<Scene>("name", &Scene::name, "scene", "name of the run; the default output folder is `results/<name>`"),
+      text<Scene>("description", &Scene::description, "", "free text, copied to `run.json`"),
+  };
+  return k;
 }
 
-OutputParams OutputParams::read(Section s, double end_time) {
-  OutputParams p;
-  p.snapshot_interval = s.real("snapshot_interval", end_time / 50.0, Range::non_negative());
-  p.diagnostics_interval = s.real("diagnostics_interval", end_time / 500.0, Range::non_negative());
-  return p;
+const std::vector<Key<TimeParams>>& TimeParams::keys() {
+  using P = TimeParams;
+  static const std::vector<Key<P>> k{
+      number<P>("end", &P::end, required, kPositive, "s", "simulated time"),
+      number<P>("dt_factor", &P::dt_factor, 0.1, {0.0, 1.0, true, false}, "",
+                "eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g)); the paper's rule is 0.1"),
+  };
+  return k;
 }
 
-FluidParams FluidParams::read(Section s) {
-  FluidParams p;
-  p.rho0 = s.real("rho0", 1000.0, Range::positive());
-  p.c0 = s.real("c0", 50.0, Range::positive());
-  p.g = s.real("g", 9.81, Range::non_negative());
-  return p;
+const std::vector<Key<OutputParams>>& OutputParams::keys() {
+  using P = OutputParams;
+  static const std::vector<Key<P>> k{
+      number<P>("snapshot_interval", &P::snapshot_interval, Default<double, P>::from_scene("`time.end` / 50"),
+                kNonNegative, "s",
+                "time between snapshots in `snapshots.h5`; 0 writes only the first and last state"),
+      number<P>("diagnostics_interval", &P::diagnostics_interval, Default<double, P>::from_scene("`time.end` / 500"),
+                kNonNegative, "s", "time between rows of `diagnostics.csv`; 0 = every step"),
+  };
+  return k;
 }
 
-ParticleParams ParticleParams::read(Section s) {
-  ParticleParams p;
-  p.dp = s.real("dp", std::nullopt, Range::positive());
-  p.h_over_dp = s.real("h_over_dp", 1.25, Range::between(0.5, 3.0));
-  p.min_wall_distance_over_dp = s.real("min_wall_distance_over_dp", 0.5, Range::between(0.0, 5.0));
-  p.fill_wall_gaps = s.boolean("fill_wall_gaps", true);
-  return p;
+const std::vector<Key<FluidParams>>& FluidParams::keys() {
+  using P = FluidParams;
+  static const std::vector<Key<P>> k{
+      number<P>("rho0", &P::rho0, 1000.0, kPositive, "kg/m^3", "reference density, eq. (10)"),
+      number<P>("c0", &P::c0, 50.0, kPositive, "m/s",
+                "numerical speed of sound, eq. (10); also sets the wall stiffness (13)"),
+      number<P>("g", &P::g, 9.81, kNonNegative, "m/s^2", "gravity, acting along -y"),
+  };
+  return k;
 }
 
-SchemeParams SchemeParams::read(Section s) {
-  SchemeParams p;
-  p.name = s.text("name", "improved", {"improved", "conventional"});
-  // Shepard smoothing: every 20 steps in the improved scheme, off by default
-  // in the conventional one (DESIGN.md section 1).
-  p.shepard_interval = s.integer("shepard_interval", p.name == "improved" ? 20 : 0, Range::non_negative());
-  p.shepard_correction = s.text("shepard_correction", "none", {"none", "hydrostatic"});
-  p.beta_av = s.real("beta_av", 0.1, Range::non_negative());
-  p.eta2_over_h2 = s.real("eta2_over_h2", 0.01, Range::positive());
-  p.viscosity = s.real("viscosity", 1.0e-3, Range::non_negative());
-  p.xi = s.real("xi", 4.96333, Range::non_negative());
-  p.density_diffusion = s.text("density_diffusion", "none", {"none", "fourtakas"});
-  p.diffusion_delta = s.real("diffusion_delta", 0.1, Range::between(0.0, 1.0));
-  return p;
+const std::vector<Key<ParticleParams>>& ParticleParams::keys() {
+  using P = ParticleParams;
+  static const std::vector<Key<P>> k{
+      number<P>("dp", &P::dp, required, kPositive, "m", "lattice spacing of the initial particles"),
+      number<P>("h_over_dp", &P::h_over_dp, 1.25, Range::between(0.5, 3.0), "",
+                "smoothing length h = h_over_dp * dp; the kernel support is 2h (paper: 2h = 6.25 mm at dp = "
+                "2.5 mm)"),
+      number<P>("min_wall_distance_over_dp", &P::min_wall_distance_over_dp, 0.5, Range::between(0.0, 5.0), "",
+                "lattice points closer than this many dp to a wall are not filled as they are"),
+      flag<P>("fill_wall_gaps", &P::fill_wall_gaps, true,
+              "a lattice point inside the water but too close to a wall is moved along the wall normal out to "
+              "`min_wall_distance_over_dp` dp and kept if no particle is then closer than 0.75 dp. Along a "
+              "sloping or curved wall the lattice otherwise leaves gaps (about dp/2 wide) that the water settles "
+              "into at the start, lowering the still-water level by a fraction of dp (0.15 dp over the reef "
+              "tank). On walls aligned with the lattice nothing changes"),
+  };
+  return k;
 }
 
-WallParams WallParams::read(Section s) {
-  WallParams p;
-  p.layer_width_over_dp = s.real("layer_width_over_dp", 0.5, Range{0.0, 5.0, true, false});
-  p.beta = s.real("beta", 1.0, Range::positive());
-  for (auto& t : s.tables("line")) {
-    Polyline pl;
-    pl.name = t.text("name", t.path(), {});
-    pl.points = t.points("points", 2);
-    for (std::size_t i = 0; i + 1 < pl.points.size(); ++i)
-      if ((pl.points[i + 1] - pl.points[i]).norm() == 0.0) t.fail("points", "two consecutive points are equal");
-    p.lines.push_back(std::move(pl));
-  }
-  return p;
+const std::vector<Key<SchemeParams>>& SchemeParams::keys() {
+  using P = SchemeParams;
+  static const std::vector<Key<P>> k{
+      choice<P>("name", &P::name, SchemeKind::improved, "the scheme:"),
+      // Shepard smoothing: every 20 steps in the improved scheme (the
+      // paper's sec. 2.2), off by default in the conventional one.
+      integer<P>("shepard_interval", &P::shepard_interval,
+                 Default<long, P>::derived("`20` (improved), `0` (conventional)",
+                                           [](const P& p) { return p.name == SchemeKind::improved ? 20L : 0L; }),
+                 kNonNegative, "steps between Shepard density smoothings, eq. (12); 0 = off"),
+      choice<P>("shepard_correction", &P::shepard_correction, ShepardCorrection::none,
+                "what Shepard smoothing averages:"),
+      number<P>("beta_av", &P::beta_av, 0.1, kNonNegative, "",
+                "artificial viscosity beta_av, Pi = beta_av phi^2 / rho_ab for approaching pairs, eq. (5)-(7)"),
+      number<P>("eta2_over_h2", &P::eta2_over_h2, 0.01, kPositive, "", "softening eta^2 / h^2 in eq. (6) and (8)"),
+      number<P>("viscosity", &P::viscosity, 1.0e-3, kNonNegative, "Pa s",
+                "dynamic viscosity mu of Cleary's laminar term, eq. (8); conventional scheme only"),
+      number<P>("xi", &P::xi, 4.96333, kNonNegative, "", "Cleary's xi, eq. (8); conventional scheme only"),
+      choice<P>("density_diffusion", &P::density_diffusion, DiffusionKind::none,
+                "a diffusive term in the continuity equation:"),
+      number<P>("diffusion_delta", &P::diffusion_delta, 0.1, Range::between(0.0, 1.0), "",
+                "delta of the density diffusion term"),
+  };
+  return k;
 }
 
-WaterRegion WaterRegion::read(Section s) {
-  WaterRegion w;
-  w.name = s.text("name", s.path(), {});
-  w.polygon = s.points("polygon", 3);
-  double top = -INFINITY;
-  for (const auto& q : w.polygon) top = std::max(top, q.y());
-  w.surface = s.real("surface", top);
-  return w;
+const std::vector<Key<WallParams>>& WallParams::keys() {
+  using P = WallParams;
+  static const std::vector<Key<P>> k{
+      number<P>("layer_width_over_dp", &P::layer_width_over_dp, 0.5, {0.0, 5.0, true, false}, "",
+                "d / dp. Keep d <= min_wall_distance: a particle that starts inside the layer is kicked at t = 0"),
+      number<P>("beta", &P::beta, 1.0, kPositive, "", "beta of eq. (13)"),
+  };
+  return k;
 }
 
-DomainParams DomainParams::read(Section s) {
-  DomainParams p;
-  const auto lo = s.point("min");
-  const auto hi = s.point("max");
-  if (lo.has_value() != hi.has_value()) s.fail(lo ? "max" : "min", "give both domain.min and domain.max, or neither");
-  if (lo) {
-    if (!((*hi).array() > (*lo).array()).all()) s.fail("max", "must exceed domain.min in x and y");
-    p.explicit_box = true;
-    p.min = *lo;
-    p.max = *hi;
-  }
-  return p;
+const std::vector<Key<Polyline>>& WallParams::line_keys() {
+  using P = Polyline;
+  static const std::vector<Key<P>> k{
+      text<P>("name", &P::name, Default<std::string, P>::from_scene("`walls.line[i]`"), "label"),
+      points<P>("points", &P::points, 2, "vertices in order, the water on their left"),
+  };
+  return k;
 }
 
-LimitParams LimitParams::read(Section s) {
-  LimitParams p;
-  p.max_density_error = s.real("max_density_error", 0.2, Range::positive());
-  p.max_speed_over_c0 = s.real("max_speed_over_c0", 1.0, Range::positive());
-  p.check_interval = s.integer("check_interval", 10, {1.0, 1e9, false, false});
-  return p;
+const std::vector<Key<WaterRegion>>& WaterRegion::keys() {
+  using P = WaterRegion;
+  static const std::vector<Key<P>> k{
+      text<P>("name", &P::name, Default<std::string, P>::from_scene("`water[i]`"), "label"),
+      points<P>("polygon", &P::polygon, 3,
+                "region filled with particles on a square lattice, nodes at (i + 1/2) dp from the lower-left "
+                "corner of the polygon's bounding box"),
+      number<P>("surface", &P::surface, Default<double, P>::derived("highest y of the polygon",
+                                                                    [](const P& p) {
+                                                                      double top = -kInf;
+                                                                      for (const auto& q : p.polygon)
+                                                                        top = std::max(top, q.y());
+                                                                      return top;
+                                                                    }),
+                kAny, "m",
+                "still-water level for the initial pressure p = rho0 g (surface - y), rho = rho0 + p / c0^2"),
+  };
+  return k;
+}
+
+const std::vector<Key<DomainParams>>& DomainParams::keys() {
+  using P = DomainParams;
+  static const std::vector<Key<P>> k{
+      point<P>("min", &P::min, "walls and water bounding box grown by 4h",
+               "lower-left corner of the domain box; a particle leaving the box stops the run (exit code 3)"),
+      point<P>("max", &P::max, "walls and water bounding box grown by 4h",
+               "upper-right corner of the domain box; give both corners or neither"),
+  };
+  return k;
+}
+
+const std::vector<Key<LimitParams>>& LimitParams::keys() {
+  using P = LimitParams;
+  static const std::vector<Key<P>> k{
+      number<P>("max_density_error", &P::max_density_error, 0.2, kPositive, "",
+                "largest allowed abs(rho - rho0) / rho0"),
+      number<P>("max_speed_over_c0", &P::max_speed_over_c0, 1.0, kPositive, "", "largest allowed speed / c0"),
+      integer<P>("check_interval", &P::check_interval, 10L, Range::at_least(1.0),
+                 "steps between checks (non-finite values, density, speed, domain); wall crossings are checked "
+                 "every step"),
+  };
+  return k;
 }
 
 namespace {
 struct TableCase {
-  const char* name;
+  WaveCase id;
   double height, period;
 };
 // Table 1 of the paper: the hydraulic model test conditions.
-constexpr TableCase kCases[] = {{"A1", 0.02, 1.5}, {"A2", 0.03, 2.0}, {"A3", 0.04, 1.5}, {"A4", 0.06, 2.0}};
+constexpr TableCase kCases[] = {
+    {WaveCase::A1, 0.02, 1.5}, {WaveCase::A2, 0.03, 2.0}, {WaveCase::A3, 0.04, 1.5}, {WaveCase::A4, 0.06, 2.0}};
+const TableCase* table_case(WaveCase c) {
+  for (const auto& t : kCases)
+    if (t.id == c) return &t;
+  return nullptr;
+}
 }  // namespace
 
-WaveParams WaveParams::read(Section s) {
-  WaveParams p;
-  if (!s.present()) return p;
-  p.enabled = true;
-  p.case_name = s.text("case", "custom", {"A1", "A2", "A3", "A4", "custom"});
-  double h0 = 0.0, t0 = 0.0;
-  for (const auto& c : kCases)
-    if (p.case_name == c.name) {
-      h0 = c.height;
-      t0 = c.period;
-    }
-  // Explicit values win over the case's; the case is then reported as custom.
-  const bool named = p.case_name != "custom";
-  // Height 0 is still water with the absorbing paddle live (eta_D = 0).
-  p.height = s.real("height", named ? std::optional<double>(h0) : std::nullopt, Range::non_negative());
-  p.period = s.real("period", named ? std::optional<double>(t0) : std::nullopt, Range::positive());
-  if (named && (p.height != h0 || p.period != t0)) p.case_name = "custom";
-  p.depth = s.real("depth", std::nullopt, Range::positive());
-  p.paddle = s.text("paddle", std::nullopt, {});
-  p.ramp_periods = s.real("ramp_periods", 2.0, Range::non_negative());
-  p.drift_periods = s.real("drift_periods", 10.0, Range::non_negative());
-  p.eta0_offset_over_dp = s.real("eta0_offset_over_dp", 3.0, Range::non_negative());
-  p.absorbing = s.boolean("absorbing", true);
-  return p;
+const std::vector<Key<WaveParams>>& WaveParams::keys() {
+  using P = WaveParams;
+  static const std::vector<Key<P>> k{
+      choice<P>("case", &P::wave_case, WaveCase::custom,
+                "the paper's Table 1, or a wave of the scene's own. Explicit `height`/`period` win over the "
+                "case's, which is then reported as custom:"),
+      number<P>("height", &P::height, Default<double, P>::derived("the case's; **required** for custom",
+                                                                  [](const P& p) -> std::optional<double> {
+                                                                    const auto* c = table_case(p.wave_case);
+                                                                    if (!c) return std::nullopt;
+                                                                    return c->height;
+                                                                  }),
+                kNonNegative, "m",
+                "target wave height H; 0 keeps the water still with the absorbing paddle live (a still-water "
+                "check of the whole tank)"),
+      number<P>("period", &P::period, Default<double, P>::derived("the case's; **required** for custom",
+                                                                  [](const P& p) -> std::optional<double> {
+                                                                    const auto* c = table_case(p.wave_case);
+                                                                    if (!c) return std::nullopt;
+                                                                    return c->period;
+                                                                  }),
+                kPositive, "s", "wave period T"),
+      number<P>("depth", &P::depth, required, kPositive, "m", "still-water depth at the paddle (for K and A)"),
+      text<P>("paddle", &P::paddle, required, "name of the `[[walls.line]]` to move"),
+      number<P>("ramp_periods", &P::ramp_periods, 2.0, kNonNegative, "", "ramp length in periods"),
+      number<P>("drift_periods", &P::drift_periods, 10.0, kNonNegative, "",
+                "time constant of the restoring term in periods; 0 = none"),
+      number<P>("eta0_offset_over_dp", &P::eta0_offset_over_dp, 3.0, kNonNegative, "",
+                "where eta_0 is read, in dp in front of the paddle; at 3 dp the gauge kernel (support 2.5 dp) "
+                "stays clear of the paddle face, where the cut-off kernel would read the surface low"),
+      flag<P>("absorbing", &P::absorbing, true,
+              "false drives the paddle from eta_D alone (no absorption of reflected waves)"),
+  };
+  return k;
 }
 
-DampingParams DampingParams::read(Section s) {
-  DampingParams p;
-  if (!s.present()) return p;
-  p.enabled = true;
-  p.x_start = s.real("x_start", std::nullopt);
-  p.x_end = s.real("x_end", std::nullopt);
-  if (p.x_end <= p.x_start) s.fail("x_end", "must exceed damping.x_start");
-  p.rate = s.real("rate", std::nullopt, Range::positive());
-  return p;
+const std::vector<Key<DampingParams>>& DampingParams::keys() {
+  using P = DampingParams;
+  static const std::vector<Key<P>> k{
+      number<P>("x_start", &P::x_start, required, kAny, "m", "where damping begins"),
+      number<P>("x_end", &P::x_end, required, kAny, "m", "where it reaches `rate`; must exceed `x_start`"),
+      number<P>("rate", &P::rate, required, kPositive, "1/s", "largest relaxation rate"),
+  };
+  return k;
 }
 
-SettleParams SettleParams::read(Section s) {
-  SettleParams p;
-  if (!s.present()) return p;
-  p.enabled = true;
-  p.time = s.real("time", std::nullopt, Range::positive());
-  p.rate = s.real("rate", 10.0, Range::positive());
-  p.zero_gauges = s.boolean("zero_gauges", true);
-  return p;
+const std::vector<Key<SettleParams>>& SettleParams::keys() {
+  using P = SettleParams;
+  static const std::vector<Key<P>> k{
+      number<P>("time", &P::time, required, kPositive, "s", "settling time"),
+      number<P>("rate", &P::rate, 10.0, kPositive, "1/s", "velocity relaxation rate"),
+      flag<P>("zero_gauges", &P::zero_gauges, true, "zero the gauges and eta_0 on the settled water"),
+  };
+  return k;
 }
 
-GaugeParams GaugeParams::read(Section s, double default_interval, double default_level, bool has_wave_maker) {
-  GaugeParams p;
-  p.interval = s.real("interval", default_interval, Range::positive());
-  p.still_level = s.real("still_level", default_level);
-  for (auto& t : s.tables("point")) {
-    const std::string name = t.text("name", std::nullopt, {});
-    for (const auto& q : p.points)
-      if (q.name == name) t.fail("name", "two gauges have the same name");
-    const double x = t.real("x", std::nullopt);
-    const bool on_paddle = t.boolean("on_paddle", false);
-    if (on_paddle && !has_wave_maker) t.fail("on_paddle", "needs a wave maker ([wave]) to follow");
-    p.points.push_back({name, x, on_paddle});
+const std::vector<Key<GaugePoint>>& GaugePoint::keys() {
+  using P = GaugePoint;
+  static const std::vector<Key<P>> k{
+      text<P>("name", &P::name, required, "unique: the column name in `gauges.csv`"),
+      number<P>("x", &P::x, required, kAny, "m", "position of the gauge's vertical line"),
+      flag<P>("on_paddle", &P::on_paddle, false,
+              "needs `[wave]`: the gauge moves with the paddle and reads where eta_0 is read, "
+              "`wave.eta0_offset_over_dp` dp in front of its face (a gauge fixed at the paddle's scene position "
+              "would be cut by the paddle or left dry behind it); `x` still times the analysis window"),
+  };
+  return k;
+}
+
+const std::vector<Key<GaugeParams>>& GaugeParams::keys() {
+  using P = GaugeParams;
+  static const std::vector<Key<P>> k{
+      number<P>("interval", &P::interval, Default<double, P>::from_scene("`time.end` / 1000"), kPositive, "s",
+                "sampling interval of `gauges.csv` and `paddle.csv`, independent of dt"),
+      number<P>("still_level", &P::still_level, Default<double, P>::from_scene("first water region's `surface`"),
+                kAny, "m", "elevations are reported above this level"),
+      number<P>("array_spacing", &P::array_spacing, 0.0, kNonNegative, "m",
+                "adds evenly spaced gauges named `x=<position>` (3 decimals) from `array_from` to `array_to`, "
+                "after the named ones: the wave height profile H(x); 0 = none"),
+      number<P>("array_from", &P::array_from,
+                Default<double, P>::derived("**required** with `array_spacing`",
+                                            [](const P& p) -> std::optional<double> {
+                                              if (p.array_spacing > 0.0) return std::nullopt;
+                                              return 0.0;
+                                            }),
+                kAny, "m", "first gauge of the array"),
+      number<P>("array_to", &P::array_to,
+                Default<double, P>::derived("**required** with `array_spacing`",
+                                            [](const P& p) -> std::optional<double> {
+                                              if (p.array_spacing > 0.0) return std::nullopt;
+                                              return 0.0;
+                                            }),
+                kAny, "m", "last gauge of the array (included when it falls on the spacing)"),
+      strings<P>("reflection_pair", &P::reflection_pair, "none",
+                 "two gauge names: two-gauge separation of incident and reflected waves (Goda & Suzuki 1976) at "
+                 "the wave maker's frequency, written to `waves.json` as `reflection`; keep the spacing away from "
+                 "multiples of half a wavelength"),
+  };
+  return k;
+}
+
+const std::vector<Key<RunParams>>& RunParams::keys() {
+  using P = RunParams;
+  static const std::vector<Key<P>> k{
+      choice<P>("loop", &P::loop, PairLoopKind::cells, "the loop over particle pairs:"),
+  };
+  return k;
+}
+
+const std::vector<Key<ParallelParams>>& ParallelParams::keys() {
+  using P = ParallelParams;
+  static const std::vector<Key<P>> k{
+      integer<P>("rebalance_interval", &P::rebalance_interval, 100L, kNonNegative,
+                 "steps between load-balance checks; 0 = never move the slab boundaries"),
+      number<P>("rebalance_tolerance", &P::rebalance_tolerance, 1.03, Range::at_least(1.0), "",
+                "at a check, the boundaries move when max/mean owned particles over ranks exceeds this, and only "
+                "if the new split lowers the maximum"),
+      choice<P>("initial", &P::initial, InitialSlabs::balanced, "the first slabs:"),
+      choice<P>("balance", &P::balance, BalanceBy::particles, "what a rebalance equalises:"),
+  };
+  return k;
+}
+
+namespace {
+
+void read_lines(Section root, WallParams& p) {
+  for (auto& t : root.tables("line")) {
+    Polyline pl;
+    pl.name = t.path();
+    read_keys(t, pl, WallParams::line_keys());
+    for (std::size_t i = 0; i + 1 < pl.points.size(); ++i)
+      if ((pl.points[i + 1] - pl.points[i]).norm() == 0.0) t.fail("points", "two consecutive points are equal");
+    p.lines.push_back(std::move(pl));
   }
-  p.reflection_pair = s.strings("reflection_pair");
+}
+
+void read_gauges(Section s, GaugeParams& p, bool has_wave_maker) {
+  read_keys(s, p, GaugeParams::keys());
+  for (auto& t : s.tables("point")) {
+    GaugePoint g;
+    read_keys(t, g, GaugePoint::keys());
+    for (const auto& q : p.points)
+      if (q.name == g.name) t.fail("name", "two gauges have the same name");
+    if (g.on_paddle && !has_wave_maker) t.fail("on_paddle", "needs a wave maker ([wave]) to follow");
+    p.points.push_back(std::move(g));
+  }
   if (!p.reflection_pair.empty()) {
     if (p.reflection_pair.size() != 2) s.fail("reflection_pair", "give two gauge names");
     for (const auto& n : p.reflection_pair) {
@@ -182,40 +340,22 @@ GaugeParams GaugeParams::read(Section s, double default_interval, double default
   }
   // An evenly spaced array of gauges named "x=<position>", for wave height
   // profiles H(x).
-  const double spacing = s.real("array_spacing", 0.0, Range::non_negative());
-  if (spacing > 0.0) {
-    const double from = s.real("array_from", std::nullopt);
-    const double to = s.real("array_to", std::nullopt);
-    if (to <= from) s.fail("array_to", "must exceed gauges.array_from");
-    const long n = static_cast<long>(std::floor((to - from) / spacing + 1e-9));
+  if (p.array_spacing > 0.0) {
+    if (p.array_to <= p.array_from) s.fail("array_to", "must exceed gauges.array_from");
+    const double n = std::floor((p.array_to - p.array_from) / p.array_spacing + 1e-9);
     if (n > 10000) s.fail("array_spacing", "gives more than 10000 gauges");
-    for (long i = 0; i <= n; ++i) {
-      const double x = from + static_cast<double>(i) * spacing;
+    for (long i = 0; i <= static_cast<long>(n); ++i) {
+      // Positions to the nanometre, so that 0.1 + 2 x 0.1 is 0.3 and not
+      // 0.30000000000000004.
+      const double x = std::round((p.array_from + static_cast<double>(i) * p.array_spacing) * 1e9) / 1e9;
       char name[32];
       std::snprintf(name, sizeof name, "x=%.3f", x);
       p.points.push_back({name, x, false});
     }
-  } else {
-    s.real("array_from", 0.0);
-    s.real("array_to", 0.0);
   }
-  return p;
 }
 
-RunParams RunParams::read(Section s) {
-  RunParams p;
-  p.loop = s.text("loop", "cells", {"cells", "reference"});
-  return p;
-}
-
-ParallelParams ParallelParams::read(Section s) {
-  ParallelParams p;
-  p.rebalance_interval = s.integer("rebalance_interval", 100, {0.0, 1e9, false, false});
-  p.rebalance_tolerance = s.real("rebalance_tolerance", 1.03, {1.0, 1e9, false, false});
-  p.initial = s.text("initial", "balanced", {"balanced", "equal-width"});
-  p.balance = s.text("balance", "particles", {"particles", "time"});
-  return p;
-}
+}  // namespace
 
 double Scene::dt() const {
   const double h_ = h();
@@ -231,33 +371,173 @@ Scene read_scene(Config& cfg) {
   Scene sc;
   sc.source = cfg.source();
   Section meta = root.table("scene");
-  sc.name = meta.text("name", "scene", {});
-  sc.description = meta.text("description", "", {});
+  read_keys(meta, sc, Scene::keys());
   if (!root.has("time")) root.fail("time", "section [time] with key 'end' is required");
-  sc.time = TimeParams::read(root.table("time"));
-  sc.output = OutputParams::read(root.table("output"), sc.time.end);
-  sc.fluid = FluidParams::read(root.table("fluid"));
+  Section time = root.table("time");
+  read_keys(time, sc.time, TimeParams::keys());
+  sc.output.snapshot_interval = sc.time.end / 50.0;
+  sc.output.diagnostics_interval = sc.time.end / 500.0;
+  Section output = root.table("output");
+  read_keys(output, sc.output, OutputParams::keys());
+  Section fluid = root.table("fluid");
+  read_keys(fluid, sc.fluid, FluidParams::keys());
   if (!root.has("particles")) root.fail("particles", "section [particles] with key 'dp' is required");
-  sc.particles = ParticleParams::read(root.table("particles"));
-  sc.scheme = SchemeParams::read(root.table("scheme"));
-  sc.walls = WallParams::read(root.table("walls"));
-  for (auto& w : root.tables("water")) sc.water.push_back(WaterRegion::read(w));
+  Section particles = root.table("particles");
+  read_keys(particles, sc.particles, ParticleParams::keys());
+  Section scheme = root.table("scheme");
+  read_keys(scheme, sc.scheme, SchemeParams::keys());
+  Section walls = root.table("walls");
+  read_keys(walls, sc.walls, WallParams::keys());
+  read_lines(walls, sc.walls);
+  for (auto& w : root.tables("water")) {
+    WaterRegion r;
+    r.name = w.path();
+    read_keys(w, r, WaterRegion::keys());
+    sc.water.push_back(std::move(r));
+  }
   if (sc.water.empty()) root.fail("water", "at least one [[water]] region is required");
-  sc.domain = DomainParams::read(root.table("domain"));
-  sc.limits = LimitParams::read(root.table("limits"));
-  sc.wave = WaveParams::read(root.table("wave"));
-  if (sc.wave.enabled) {
+  Section domain = root.table("domain");
+  read_keys(domain, sc.domain, DomainParams::keys());
+  if (sc.domain.min.has_value() != sc.domain.max.has_value())
+    domain.fail(sc.domain.min ? "max" : "min", "give both domain.min and domain.max, or neither");
+  if (sc.domain.min && !((*sc.domain.max).array() > (*sc.domain.min).array()).all())
+    domain.fail("max", "must exceed domain.min in x and y");
+  Section limits = root.table("limits");
+  read_keys(limits, sc.limits, LimitParams::keys());
+  if (Section wave = root.table("wave"); wave.present()) {
+    sc.wave.enabled = true;
+    read_keys(wave, sc.wave, WaveParams::keys());
+    // Explicit values win over the case's; the case is then reported as custom.
+    if (const auto* c = table_case(sc.wave.wave_case); c && (sc.wave.height != c->height || sc.wave.period != c->period))
+      sc.wave.wave_case = WaveCase::custom;
     bool found = false;
     for (const auto& l : sc.walls.lines) found = found || l.name == sc.wave.paddle;
-    if (!found) root.table("wave").fail("paddle", "names no [[walls.line]] of this scene");
+    if (!found) wave.fail("paddle", "names no [[walls.line]] of this scene");
   }
-  sc.damping = DampingParams::read(root.table("damping"));
-  sc.settle = SettleParams::read(root.table("settle"));
-  sc.gauges = GaugeParams::read(root.table("gauges"), sc.time.end / 1000.0, sc.water.front().surface, sc.wave.enabled);
-  sc.run = RunParams::read(root.table("run"));
-  sc.parallel = ParallelParams::read(root.table("parallel"));
+  if (Section damping = root.table("damping"); damping.present()) {
+    sc.damping.enabled = true;
+    read_keys(damping, sc.damping, DampingParams::keys());
+    if (sc.damping.x_end <= sc.damping.x_start) damping.fail("x_end", "must exceed damping.x_start");
+  }
+  if (Section settle = root.table("settle"); settle.present()) {
+    sc.settle.enabled = true;
+    read_keys(settle, sc.settle, SettleParams::keys());
+  }
+  sc.gauges.interval = sc.time.end / 1000.0;
+  sc.gauges.still_level = sc.water.front().surface;
+  read_gauges(root.table("gauges"), sc.gauges, sc.wave.enabled);
+  Section run = root.table("run");
+  read_keys(run, sc.run, RunParams::keys());
+  Section parallel = root.table("parallel");
+  read_keys(parallel, sc.parallel, ParallelParams::keys());
   cfg.check_all_used();
   return sc;
+}
+
+namespace {
+template <class S>
+Report report_of(const S& p, const std::vector<Key<S>>& keys) {
+  Report r;
+  r.values = report_keys(p, keys);
+  return r;
+}
+}  // namespace
+
+Report scene_report(const Scene& s) {
+  Report r;
+  r.tables.emplace_back("scene", report_of(s, Scene::keys()));
+  r.tables.back().second.values.emplace_back("source", s.source);
+  r.tables.emplace_back("time", report_of(s.time, TimeParams::keys()));
+  r.tables.emplace_back("output", report_of(s.output, OutputParams::keys()));
+  r.tables.emplace_back("fluid", report_of(s.fluid, FluidParams::keys()));
+  r.tables.emplace_back("particles", report_of(s.particles, ParticleParams::keys()));
+  r.tables.emplace_back("scheme", report_of(s.scheme, SchemeParams::keys()));
+  Report walls = report_of(s.walls, WallParams::keys());
+  std::vector<Report> lines;
+  for (const auto& l : s.walls.lines) lines.push_back(report_of(l, WallParams::line_keys()));
+  walls.arrays.emplace_back("line", std::move(lines));
+  r.tables.emplace_back("walls", std::move(walls));
+  std::vector<Report> water;
+  for (const auto& w : s.water) water.push_back(report_of(w, WaterRegion::keys()));
+  r.arrays.emplace_back("water", std::move(water));
+  if (s.domain.explicit_box()) r.tables.emplace_back("domain", report_of(s.domain, DomainParams::keys()));
+  r.tables.emplace_back("limits", report_of(s.limits, LimitParams::keys()));
+  if (s.wave.enabled) r.tables.emplace_back("wave", report_of(s.wave, WaveParams::keys()));
+  if (s.damping.enabled) r.tables.emplace_back("damping", report_of(s.damping, DampingParams::keys()));
+  if (s.settle.enabled) r.tables.emplace_back("settle", report_of(s.settle, SettleParams::keys()));
+  Report gauges = report_of(s.gauges, GaugeParams::keys());
+  std::vector<Report> points;
+  for (const auto& g : s.gauges.points) points.push_back(report_of(g, GaugePoint::keys()));
+  gauges.arrays.emplace_back("point", std::move(points));
+  r.tables.emplace_back("gauges", std::move(gauges));
+  r.tables.emplace_back("run", report_of(s.run, RunParams::keys()));
+  r.tables.emplace_back("parallel", report_of(s.parallel, ParallelParams::keys()));
+  return r;
+}
+
+namespace {
+
+std::string markdown_table(const std::vector<KeyDoc>& rows) {
+  std::string t = "| key | type | default | meaning |\n|---|---|---|---|\n";
+  for (const auto& k : rows) {
+    std::string type = k.type + (k.unit.empty() ? "" : ", " + k.unit);
+    std::string def = k.default_text;
+    if (!k.allowed.empty() && k.allowed.rfind("one of", 0) != 0) def += (def.empty() ? "" : ", ") + k.allowed;
+    t += "| `" + k.name + "` | " + type + " | " + def + " | " + k.help + " |\n";
+  }
+  return t;
+}
+
+const std::map<std::string, std::vector<KeyDoc>>& reference_sections() {
+  static const std::map<std::string, std::vector<KeyDoc>> m{
+      {"scene", key_docs(Scene::keys())},
+      {"time", key_docs(TimeParams::keys())},
+      {"output", key_docs(OutputParams::keys())},
+      {"fluid", key_docs(FluidParams::keys())},
+      {"particles", key_docs(ParticleParams::keys())},
+      {"scheme", key_docs(SchemeParams::keys())},
+      {"walls", key_docs(WallParams::keys())},
+      {"walls.line", key_docs(WallParams::line_keys())},
+      {"water", key_docs(WaterRegion::keys())},
+      {"domain", key_docs(DomainParams::keys())},
+      {"limits", key_docs(LimitParams::keys())},
+      {"wave", key_docs(WaveParams::keys())},
+      {"damping", key_docs(DampingParams::keys())},
+      {"settle", key_docs(SettleParams::keys())},
+      {"gauges", key_docs(GaugeParams::keys())},
+      {"gauges.point", key_docs(GaugePoint::keys())},
+      {"run", key_docs(RunParams::keys())},
+      {"parallel", key_docs(ParallelParams::keys())},
+  };
+  return m;
+}
+
+}  // namespace
+
+std::string scene_reference(const std::string& tmpl) {
+  std::string out;
+  std::size_t pos = 0;
+  std::size_t used = 0;
+  while (pos < tmpl.size()) {
+    auto end = tmpl.find('\n', pos);
+    if (end == std::string::npos) end = tmpl.size();
+    const std::string line = tmpl.substr(pos, end - pos);
+    if (line.rfind("@keys ", 0) == 0 && line.size() > 7 && line.back() == '@') {
+      const std::string name = line.substr(6, line.size() - 7);
+      const auto& sections = reference_sections();
+      const auto it = sections.find(name);
+      if (it == sections.end()) throw std::invalid_argument("scene reference template: no section '" + name + "'");
+      out += markdown_table(it->second);
+      ++used;
+    } else {
+      out += line + "\n";
+    }
+    pos = end + 1;
+  }
+  if (used != reference_sections().size())
+    throw std::invalid_argument("scene reference template: " + std::to_string(used) + " @keys lines for " +
+                                std::to_string(reference_sections().size()) + " sections");
+  return out;
 }
 
 Config open_scene(const std::string& scene, const std::vector<std::string>& overrides) {

@@ -3,66 +3,106 @@
 /// section with its required and defaulted keys (docs/scenes.md).
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/scene/config.hpp"
+#include "core/scene/keys.hpp"
 #include "core/geometry/vec.hpp"
 #include "core/geometry/walls.hpp"
 
 namespace reefsph {
 
+// Each section struct below holds its resolved keys; its table of keys
+// (keys(), in scene.cpp) declares each one once: default, range, unit, help.
+
 /// [time]
 struct TimeParams {
-  double end = 0.0;        // simulated time, s (required)
-  double dt_factor = 0.1;  // eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g))
-  static TimeParams read(Section s);
+  double end = 0.0;        // simulated time, s
+  double dt_factor = 0.0;  // eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g))
+  static const std::vector<Key<TimeParams>>& keys();
 };
 
 /// [output]
 struct OutputParams {
   double snapshot_interval = 0.0;     // s; 0 writes only the first and last state
   double diagnostics_interval = 0.0;  // s; 0 = every step
-  static OutputParams read(Section s, double end_time);
+  static const std::vector<Key<OutputParams>>& keys();
 };
 
 /// [fluid]
 struct FluidParams {
-  double rho0 = 1000.0;  // reference density, kg/m^3
-  double c0 = 50.0;      // numerical speed of sound, m/s
-  double g = 9.81;       // gravity, m/s^2, acting along -y
-  static FluidParams read(Section s);
+  double rho0 = 0.0;  // reference density, kg/m^3
+  double c0 = 0.0;    // numerical speed of sound, m/s
+  double g = 0.0;     // gravity, m/s^2, acting along -y
+  static const std::vector<Key<FluidParams>>& keys();
 };
 
 /// [particles]
 struct ParticleParams {
-  double dp = 0.0;                         // lattice spacing, m (required)
-  double h_over_dp = 1.25;                 // h = h_over_dp * dp (paper: 2h = 6.25 mm at dp = 2.5 mm)
-  double min_wall_distance_over_dp = 0.5;  // lattice points closer to a wall are dropped...
-  bool fill_wall_gaps = true;              // ...or moved out to that distance where there is room
-  static ParticleParams read(Section s);
+  double dp = 0.0;                         // lattice spacing, m
+  double h_over_dp = 0.0;                  // h = h_over_dp * dp
+  double min_wall_distance_over_dp = 0.0;  // lattice points closer to a wall are dropped...
+  bool fill_wall_gaps = false;             // ...or moved out to that distance where there is room
+  static const std::vector<Key<ParticleParams>>& keys();
+};
+
+/// scheme.name: the paper's two schemes (core/physics/scheme.hpp).
+enum class SchemeKind { improved, conventional };
+/// scheme.shepard_correction
+enum class ShepardCorrection { none, hydrostatic };
+/// scheme.density_diffusion
+enum class DiffusionKind { none, fourtakas };
+
+template <>
+struct Choices<SchemeKind> {
+  static constexpr std::array list{
+      Choice<SchemeKind>{SchemeKind::improved, "improved",
+                         "Wendland C2 kernel (3), momentum (5), symplectic Euler (the paper's method)."},
+      Choice<SchemeKind>{SchemeKind::conventional, "conventional",
+                         "cubic spline (4), momentum (7) with laminar viscosity (8), leap-frog (its baseline)."}};
+};
+template <>
+struct Choices<ShepardCorrection> {
+  static constexpr std::array list{
+      Choice<ShepardCorrection>{ShepardCorrection::none, "none", "eq. (12) as printed."},
+      Choice<ShepardCorrection>{ShepardCorrection::hydrostatic, "hydrostatic",
+                                "the neighbours' densities are carried to the particle's depth along the "
+                                "hydrostatic profile before averaging (removes the filter's bias at the bed and "
+                                "the free surface; not in the paper)."}};
+};
+template <>
+struct Choices<DiffusionKind> {
+  static constexpr std::array list{
+      Choice<DiffusionKind>{DiffusionKind::none, "none", "continuity (9) alone."},
+      Choice<DiffusionKind>{DiffusionKind::fourtakas, "fourtakas",
+                            "adds density diffusion with the hydrostatic part removed (Fourtakas et al. 2019) to "
+                            "eq. (9); not in the paper."}};
 };
 
 /// [scheme]
 struct SchemeParams {
-  std::string name = "improved";            // "improved" | "conventional"
-  long shepard_interval = 20;               // steps between Shepard smoothings; 0 = off
-  std::string shepard_correction = "none";  // "none" (eq. 12) | "hydrostatic"
-  double beta_av = 0.1;                     // artificial viscosity beta_av, eq. (5)-(7)
-  double eta2_over_h2 = 0.01;               // softening eta^2 / h^2, eq. (6), (8)
-  double viscosity = 1.0e-3;                // dynamic viscosity mu, Pa s, eq. (8) (conventional)
-  double xi = 4.96333;                      // Cleary's xi, eq. (8) (conventional)
-  std::string density_diffusion = "none";   // "none" | "fourtakas"
-  double diffusion_delta = 0.1;             // delta of the density diffusion term
-  static SchemeParams read(Section s);
+  SchemeKind name = SchemeKind::improved;
+  long shepard_interval = 0;  // steps between Shepard smoothings, eq. (12); 0 = off
+  ShepardCorrection shepard_correction = ShepardCorrection::none;
+  double beta_av = 0.0;       // artificial viscosity beta_av, eq. (5)-(7)
+  double eta2_over_h2 = 0.0;  // softening eta^2 / h^2, eq. (6), (8)
+  double viscosity = 0.0;     // dynamic viscosity mu, Pa s, eq. (8) (conventional)
+  double xi = 0.0;            // Cleary's xi, eq. (8) (conventional)
+  DiffusionKind density_diffusion = DiffusionKind::none;
+  double diffusion_delta = 0.0;  // delta of the density diffusion term
+  static const std::vector<Key<SchemeParams>>& keys();
 };
 
 /// [walls]
 struct WallParams {
-  double layer_width_over_dp = 0.5;  // d / dp, eq. (13)
-  double beta = 1.0;                 // beta, eq. (13)
+  double layer_width_over_dp = 0.0;  // d / dp, eq. (13)
+  double beta = 0.0;                 // beta, eq. (13)
   std::vector<Polyline> lines;       // [[walls.line]]
-  static WallParams read(Section s);
+  static const std::vector<Key<WallParams>>& keys();
+  static const std::vector<Key<Polyline>>& line_keys();
 };
 
 /// [[water]]
@@ -70,39 +110,51 @@ struct WaterRegion {
   std::string name;
   std::vector<Vec2> polygon;  // m
   double surface = 0.0;       // still-water level for the initial hydrostatic pressure, m
-  static WaterRegion read(Section s);
+  static const std::vector<Key<WaterRegion>>& keys();
 };
 
 /// [domain]
 struct DomainParams {
-  bool explicit_box = false;
-  Vec2 min = Vec2::Zero(), max = Vec2::Zero();  // m; particles leaving it are lost
-  static DomainParams read(Section s);
+  std::optional<Vec2> min, max;  // m; particles leaving the box are lost
+  bool explicit_box() const { return min.has_value(); }
+  static const std::vector<Key<DomainParams>>& keys();
 };
 
 /// [limits]: what counts as an instability (exit code 3).
 struct LimitParams {
-  double max_density_error = 0.2;  // |rho - rho0|/rho0
-  double max_speed_over_c0 = 1.0;  // |v| / c0
-  long check_interval = 10;        // steps between checks
-  static LimitParams read(Section s);
+  double max_density_error = 0.0;  // |rho - rho0|/rho0
+  double max_speed_over_c0 = 0.0;  // |v| / c0
+  long check_interval = 0;         // steps between checks
+  static const std::vector<Key<LimitParams>>& keys();
+};
+
+/// wave.case: the paper's Table 1, or a wave of the scene's own.
+enum class WaveCase { A1, A2, A3, A4, custom };
+
+template <>
+struct Choices<WaveCase> {
+  static constexpr std::array list{
+      Choice<WaveCase>{WaveCase::A1, "A1", "H = 0.02 m, T = 1.5 s."},
+      Choice<WaveCase>{WaveCase::A2, "A2", "H = 0.03 m, T = 2.0 s."},
+      Choice<WaveCase>{WaveCase::A3, "A3", "H = 0.04 m, T = 1.5 s."},
+      Choice<WaveCase>{WaveCase::A4, "A4", "H = 0.06 m, T = 2.0 s."},
+      Choice<WaveCase>{WaveCase::custom, "custom", "`height` and `period` of the scene's own."}};
 };
 
 /// [wave]: the absorbing piston wave maker of eqs. (14)-(16). Absent = no
 /// wave maker.
 struct WaveParams {
   bool enabled = false;
-  std::string case_name;        // "A1".."A4" (Table 1) or "custom"
-  double height = 0.0;          // target wave height H, m
-  double period = 0.0;          // T, s
-  double depth = 0.0;           // still-water depth at the paddle, m
-  std::string paddle;           // name of the [[walls.line]] that moves
-  double ramp_periods = 2.0;    // target ramped in over this many periods
-  double drift_periods = 10.0;  // paddle drift restoring time, in periods; 0 = off
-  double eta0_offset_over_dp =
-      3.0;                // eta_0 is read this far in front of the paddle (clear of the kernel cut at its face)
-  bool absorbing = true;  // eq. (14) with 2 eta_D - eta_0; false: eta_D alone
-  static WaveParams read(Section s);
+  WaveCase wave_case = WaveCase::custom;
+  double height = 0.0;         // target wave height H, m
+  double period = 0.0;         // T, s
+  double depth = 0.0;          // still-water depth at the paddle, m
+  std::string paddle;          // name of the [[walls.line]] that moves
+  double ramp_periods = 0.0;   // target ramped in over this many periods
+  double drift_periods = 0.0;  // paddle drift restoring time, in periods; 0 = off
+  double eta0_offset_over_dp = 0.0;  // eta_0 is read this far in front of the paddle
+  bool absorbing = true;             // eq. (14) with 2 eta_D - eta_0; false: eta_D alone
+  static const std::vector<Key<WaveParams>>& keys();
 };
 
 /// [damping]: a zone where velocities relax to zero, to absorb waves
@@ -111,7 +163,7 @@ struct DampingParams {
   bool enabled = false;
   double x_start = 0.0, x_end = 0.0;  // m; the rate grows as ((x - x_start)/(x_end - x_start))^2
   double rate = 0.0;                  // 1/s at x_end and beyond
-  static DampingParams read(Section s);
+  static const std::vector<Key<DampingParams>>& keys();
 };
 
 /// [settle]: let the initial lattice come to rest before t = 0.
@@ -120,43 +172,85 @@ struct SettleParams {
   double time = 0.0;        // s of settling, with the paddle held still
   double rate = 0.0;        // 1/s: velocities relaxed as v <- v / (1 + dt rate) everywhere
   bool zero_gauges = true;  // then read every gauge (and eta_0) as still water
-  static SettleParams read(Section s);
+  static const std::vector<Key<SettleParams>>& keys();
 };
 
-/// [gauges]
+/// [[gauges.point]]
 struct GaugePoint {
   std::string name;        // column name in gauges.csv
   double x = 0.0;          // m, scene position
   bool on_paddle = false;  // moves with the paddle: reads where eta_0 is read
+  static const std::vector<Key<GaugePoint>>& keys();
 };
 
+/// [gauges]
 struct GaugeParams {
   double interval = 0.0;                     // s between rows of gauges.csv (and paddle.csv)
-  double still_level = 0.0;                  // still-water level, m (default: first water region's surface)
-  std::vector<GaugePoint> points;            // [[gauges.point]] in order, then the array
+  double still_level = 0.0;                  // still-water level, m
+  double array_spacing = 0.0;                // m; 0 = no array
+  double array_from = 0.0, array_to = 0.0;   // m, extent of the array
   std::vector<std::string> reflection_pair;  // two gauge names for the two-gauge reflection analysis
-  static GaugeParams read(Section s, double default_interval, double default_level, bool has_wave_maker);
+  std::vector<GaugePoint> points;            // [[gauges.point]] in order, then the array
+  static const std::vector<Key<GaugeParams>>& keys();
+};
+
+/// run.loop
+enum class PairLoopKind { cells, reference };
+
+template <>
+struct Choices<PairLoopKind> {
+  static constexpr std::array list{
+      Choice<PairLoopKind>{PairLoopKind::cells, "cells", "the production cell-list loop."},
+      Choice<PairLoopKind>{PairLoopKind::reference, "reference",
+                           "the plain all-pairs loop (O(N^2), for testing; it sums in storage order, so under "
+                           "mpirun it is not bitwise equal across rank counts, only to rounding)."}};
 };
 
 /// [run]
 struct RunParams {
-  std::string loop = "cells";  // "cells" (production) | "reference" (all pairs)
-  static RunParams read(Section s);
+  PairLoopKind loop = PairLoopKind::cells;
+  static const std::vector<Key<RunParams>>& keys();
+};
+
+/// parallel.initial
+enum class InitialSlabs { balanced, equal_width };
+/// parallel.balance
+enum class BalanceBy { particles, time };
+
+template <>
+struct Choices<InitialSlabs> {
+  static constexpr std::array list{
+      Choice<InitialSlabs>{InitialSlabs::balanced, "balanced",
+                           "the split of the initial particles with the smallest maximum."},
+      Choice<InitialSlabs>{InitialSlabs::equal_width, "equal-width",
+                           "equal numbers of columns, blind to the particles (to exercise the balancer)."}};
+};
+template <>
+struct Choices<BalanceBy> {
+  static constexpr std::array list{
+      Choice<BalanceBy>{BalanceBy::particles, "particles",
+                        "owned particles per rank (the same boundaries on every run)."},
+      Choice<BalanceBy>{BalanceBy::time, "time",
+                        "each column costs its particles times its rank's measured compute seconds per particle "
+                        "since the last check, and the tolerance applies to the compute-time imbalance "
+                        "(boundaries then depend on the machine's timings, the results do not)."}};
 };
 
 /// [parallel]: the slab decomposition (used when run under mpirun).
 struct ParallelParams {
-  long rebalance_interval = 100;      // steps between load-balance checks; 0 = never
-  double rebalance_tolerance = 1.03;  // move slab boundaries when max/mean owned particles exceeds this
-  std::string initial = "balanced";   // first slabs: "balanced" (equal particles) | "equal-width" (equal columns)
-  std::string balance = "particles";  // what rebalancing equalises: "particles" | "time" (measured compute time)
-  static ParallelParams read(Section s);
+  long rebalance_interval = 0;        // steps between load-balance checks; 0 = never
+  double rebalance_tolerance = 0.0;   // move slab boundaries when max/mean exceeds this
+  InitialSlabs initial = InitialSlabs::balanced;
+  BalanceBy balance = BalanceBy::particles;
+  static const std::vector<Key<ParallelParams>>& keys();
 };
 
 struct Scene {
   std::string name;
   std::string description;
   std::string source;  // file path or builtin:NAME
+  /// [scene]: name and description.
+  static const std::vector<Key<Scene>>& keys();
   TimeParams time;
   OutputParams output;
   FluidParams fluid;
@@ -182,6 +276,15 @@ struct Scene {
 
 /// Read and validate every module; unknown keys are errors.
 Scene read_scene(Config& cfg);
+
+/// Every resolved parameter of the scene, section by section (the tables'
+/// keys, in their order): what `reefsph check` prints and run.json records.
+Report scene_report(const Scene& s);
+
+/// The scene reference (docs/scenes.md): `tmpl` with each line
+/// `@keys SECTION@` replaced by SECTION's table of keys. Throws
+/// std::invalid_argument for a section that has no table.
+std::string scene_reference(const std::string& tmpl);
 
 /// A built-in scene's TOML text, or empty when there is none of that name.
 struct BuiltinScene {
