@@ -1,6 +1,17 @@
 # reefsph::core: physics, storage, neighbour search, scenes. No MPI here:
 # this target does not link MPI (parallel/ does).
+# The built-in scenes: scenes/*.toml as strings, regenerated when a file
+# changes (re-run cmake after adding or removing one).
+file(GLOB REEFSPH_SCENE_FILES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenes/*.toml")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/scene/embed_scenes.cmake
+  DEPENDS ${REEFSPH_SCENE_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/scene/embed_scenes.cmake
+  COMMENT "Embedding the built-in scenes")
+
 add_library(reefsph_core STATIC
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp
   geometry/lattice.cpp
   geometry/walls.cpp
   physics/scheme.cpp

@@ -110,7 +110,7 @@ TEST(Hydrostatic, ImprovedSchemeHoldsStillWater) {
   // Measured (this scene, averaged over 2.5-3.0 s): lower half +1.51%, bed
   // layer -0.62%, side strips +9.5%. The side strips lie within one kernel
   // support of a vertical wall, where the kernel is cut off and the pressure
-  // term pushes particles into the layer (DESIGN.md 1); they are bounded
+  // term pushes particles into the layer (docs/design.md, section 1); they are bounded
   // separately, at 15%: above the +9.5% this wall model gives, well below the
   // +25% and more of a wall layer that fails (the start-up transient's peak).
   EXPECT_LT(std::abs(lower), 0.02);

@@ -1,5 +1,5 @@
 /// \file lattice.hpp
-/// Initial state (DESIGN.md section 1): particles on a square lattice of
+/// Initial state (docs/design.md, section 1): particles on a square lattice of
 /// spacing dp filling each water polygon, none closer than
 /// min_wall_distance_over_dp * dp to a wall (with fill_wall_gaps, a node too
 /// close to a wall is moved out to that distance along the wall normal where

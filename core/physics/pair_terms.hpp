@@ -19,7 +19,7 @@
 /// parameter. Every gradient term gives zero for b = a (dx = 0), so the loops
 /// need not exclude the particle itself; ShepardSums must include it.
 ///
-/// Artificial viscosity sign (DESIGN.md 1): implemented as
+/// Artificial viscosity sign (docs/design.md, section 1): implemented as
 /// -sum m_b Pi_ab grad_a W_ab with Pi_ab = beta phi^2 / rho_ab for
 /// approaching pairs (r_ab . v_ab < 0), which is dissipative.
 #pragma once

@@ -286,11 +286,11 @@ Report scene_report(const Scene& s);
 /// std::invalid_argument for a section that has no table.
 std::string scene_reference(const std::string& tmpl);
 
-/// A built-in scene's TOML text, or empty when there is none of that name.
+/// A built-in scene: a file of scenes/, embedded at build time.
 struct BuiltinScene {
-  const char* name;
-  const char* summary;
-  const char* toml;
+  std::string name;     // the file name without .toml
+  std::string summary;  // its scene.description
+  std::string toml;     // the file's text
 };
 const std::vector<BuiltinScene>& builtin_scenes();
 const BuiltinScene* find_builtin(const std::string& name);
