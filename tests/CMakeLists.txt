@@ -1,6 +1,5 @@
-# GoogleTest suite, registered with CTest. Unit tests run in seconds; the
-# physics regressions (hydrostatic tank, dam break) take a minute or two each
-# in the release build.
+# GoogleTest suite, registered with CTest by label (below): `ctest -L unit`,
+# `-L physics`, `-L mpi`, and `-LE slow` to leave out the long runs.
 include(GoogleTest)
 
 add_library(reefsph_testing INTERFACE)
@@ -10,26 +9,35 @@ target_compile_definitions(reefsph_testing INTERFACE
   REEFSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   REEFSPH_BINARY="$<TARGET_FILE:reefsph>")
 
-function(reefsph_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
+# reefsph_test(NAME LABEL): one GoogleTest program, its tests registered with
+# CTest under LABEL (`ctest -L` takes a regular expression):
+#   unit          seconds each (`ctest -L unit`: well under a minute)
+#   physics       regressions that run a scene for simulated seconds
+#   physics-slow  the same, over a minute each on two cores (`-LE slow`
+#                 leaves them out, `-L physics` includes them)
+#   mpi           runs under mpirun and their bitwise comparison
+# One label per program: gtest_discover_tests cannot pass a list of labels.
+function(reefsph_test name label)
+  add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE reefsph_testing)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${label})
 endfunction()
 
-reefsph_test(test_kernels)
-reefsph_test(test_cell_list)
-reefsph_test(test_pair_terms)
-reefsph_test(test_config)
-reefsph_test(test_waves)
-reefsph_test(test_gauges)
-reefsph_test(test_simulation)
-reefsph_test(test_cli)
+reefsph_test(test_kernels unit)
+reefsph_test(test_cell_list unit)
+reefsph_test(test_pair_terms unit)
+reefsph_test(test_config unit)
+reefsph_test(test_waves unit)
+reefsph_test(test_walls unit)
+reefsph_test(test_lattice unit)
+reefsph_test(test_slabs unit)
+reefsph_test(test_simulation unit)
+reefsph_test(test_cli unit)
 add_dependencies(test_cli reefsph)
-reefsph_test(test_hydrostatic)
-reefsph_test(test_dam_break)
-reefsph_test(test_lattice)
-reefsph_test(test_reef_tank)
-reefsph_test(test_slabs)
+reefsph_test(test_gauges physics)
+reefsph_test(test_hydrostatic physics)
+reefsph_test(test_dam_break physics)
+reefsph_test(test_reef_tank physics-slow)
 
 # The flat-bed flume, run once per scheme through the command line (CTest
 # fixtures, a few minutes each); test_flat_flume reads their waves.json.
@@ -38,12 +46,13 @@ foreach(scheme improved conventional)
   add_test(NAME flat_flume_${scheme}
            COMMAND reefsph run "${CMAKE_CURRENT_SOURCE_DIR}/scenes/flat-flume.toml"
                    --set scheme.name=${scheme} --out "${FLUME_RUNS}/${scheme}" --quiet)
-  set_tests_properties(flat_flume_${scheme} PROPERTIES FIXTURES_SETUP flat_flume TIMEOUT 900)
+  set_tests_properties(flat_flume_${scheme} PROPERTIES FIXTURES_SETUP flat_flume TIMEOUT 900 LABELS physics-slow)
 endforeach()
 add_executable(test_flat_flume test_flat_flume.cpp)
 target_link_libraries(test_flat_flume PRIVATE reefsph_testing nlohmann_json::nlohmann_json)
 target_compile_definitions(test_flat_flume PRIVATE REEFSPH_FLUME_RUNS="${FLUME_RUNS}")
-gtest_discover_tests(test_flat_flume DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED flat_flume)
+gtest_discover_tests(test_flat_flume DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED flat_flume
+                     LABELS physics-slow)
 
 # MPI equivalence: the dam break and a short reef tank, once without mpirun
 # (the one-process reference) and under mpirun at 1-4 ranks x 1-2 threads
@@ -64,7 +73,7 @@ set(MPI_SETS_reef-tank
 foreach(scene dam-break reef-tank)
   add_test(NAME mpi_${scene}_serial
            COMMAND reefsph run ${scene} ${MPI_SETS_${scene}} --threads 1 --out "${MPI_RUNS}/${scene}/serial" --quiet)
-  set_tests_properties(mpi_${scene}_serial PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300)
+  set_tests_properties(mpi_${scene}_serial PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 LABELS mpi)
   foreach(ranks 1 2 3 4)
     foreach(threads 1 2)
       set(name mpi_${scene}_np${ranks}_t${threads})
@@ -73,11 +82,12 @@ foreach(scene dam-break reef-tank)
                        $<TARGET_FILE:reefsph> run ${scene} ${MPI_SETS_${scene}} --threads ${threads}
                        --out "${MPI_RUNS}/${scene}/np${ranks}_t${threads}" --quiet)
       set_tests_properties(${name} PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}" TIMEOUT 300
-                                              PROCESSORS ${ranks})
+                                              PROCESSORS ${ranks} LABELS mpi)
     endforeach()
   endforeach()
 endforeach()
 add_executable(test_mpi_equivalence test_mpi_equivalence.cpp)
 target_link_libraries(test_mpi_equivalence PRIVATE reefsph_testing reefsph::parallel nlohmann_json::nlohmann_json)
 target_compile_definitions(test_mpi_equivalence PRIVATE REEFSPH_MPI_RUNS="${MPI_RUNS}")
-gtest_discover_tests(test_mpi_equivalence DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED mpi_runs)
+gtest_discover_tests(test_mpi_equivalence DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED mpi_runs
+                     LABELS mpi)

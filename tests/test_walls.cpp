@@ -1,0 +1,135 @@
+// Walls (core/geometry/walls.hpp): the repulsive layer of eq. (13), the
+// radial push at convex vertices, loss detection behind a wall, the per-cell
+// feature lists against the all-features reference, and a moving line.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/geometry/walls.hpp"
+#include "core/particles/cell_list.hpp"
+
+using namespace reefsph;
+
+namespace {
+
+// d = 1 mm, beta = 1, c0 = 20 m/s: stiffness (beta c0)^2 / d^2 = 4e8 1/s^2.
+const WallLayer kLayer{1.0e-3, 1.0, 20.0};
+
+Walls floor_only() { return Walls({{"floor", {Vec2(-1.0, 0.0), Vec2(1.0, 0.0)}}}, kLayer); }
+
+// Relative tolerance of a force built from a handful of products: a few ulps.
+constexpr double kRel = 1e-12;
+
+}  // namespace
+
+TEST(Walls, LayerForceIsEquationThirteen) {
+  const Walls w = floor_only();
+  const double d = kLayer.d, k = kLayer.stiffness();
+  EXPECT_DOUBLE_EQ(k, 4.0e8);
+  for (const double y : {0.1 * d, 0.5 * d, 0.9 * d}) {
+    const auto c = w.contact_all(Vec2(0.2, y));
+    // a_n = (beta c0)^2 / d^2 * s, s = d - distance, along the left normal
+    // of the floor drawn left to right (up, into the water).
+    EXPECT_NEAR(c.acc.y(), k * (d - y), kRel * k * d) << y;
+    EXPECT_EQ(c.acc.x(), 0.0);  // free slip: no tangential force
+    EXPECT_NEAR(c.energy, 0.5 * k * (d - y) * (d - y), kRel * k * d * d);
+    EXPECT_FALSE(c.lost);
+  }
+  // Outside the layer, and past the segment's ends, nothing acts.
+  EXPECT_EQ(w.contact_all(Vec2(0.2, 1.01 * d)).acc.norm(), 0.0);
+  EXPECT_EQ(w.contact_all(Vec2(1.0 + 0.5 * d, 0.5 * d)).acc.norm(), 0.0);
+}
+
+TEST(Walls, ConvexVertexPushesRadially) {
+  // A step down to the right: along the top, then down its face. Beyond the
+  // corner (x > 0, y > 0) neither segment's layer reaches: the vertex pushes
+  // radially with the same law, so no particle slips round the corner.
+  const Walls w({{"step", {Vec2(-1.0, 0.0), Vec2(0.0, 0.0), Vec2(0.0, -1.0)}}}, kLayer);
+  const double d = kLayer.d, k = kLayer.stiffness();
+  const Vec2 x(0.3 * d, 0.4 * d);  // r = 0.5 d
+  const auto c = w.contact_all(x);
+  const double r = x.norm();
+  EXPECT_NEAR(c.acc.norm(), k * (d - r), kRel * k * d);
+  EXPECT_NEAR(c.acc.normalized().dot(x.normalized()), 1.0, 1e-12);
+  EXPECT_NEAR(c.energy, 0.5 * k * (d - r) * (d - r), kRel * k * d * d);
+  // Over the top, left of the corner, only the top segment acts.
+  const auto top = w.contact_all(Vec2(-0.5 * d, 0.25 * d));
+  EXPECT_NEAR(top.acc.y(), k * 0.75 * d, kRel * k * d);
+  EXPECT_EQ(top.acc.x(), 0.0);
+}
+
+TEST(Walls, ConcaveCornerPushesFromBothWalls) {
+  // The corner of a tank (down the left wall, along the floor): both layers
+  // overlap there and both push, out of the corner.
+  const Walls w({{"tank", {Vec2(0.0, 1.0), Vec2(0.0, 0.0), Vec2(1.0, 0.0)}}}, kLayer);
+  const double d = kLayer.d, k = kLayer.stiffness();
+  const auto c = w.contact_all(Vec2(0.25 * d, 0.5 * d));
+  EXPECT_NEAR(c.acc.x(), k * 0.75 * d, kRel * k * d);
+  EXPECT_NEAR(c.acc.y(), k * 0.5 * d, kRel * k * d);
+}
+
+TEST(Walls, ParticleMoreThanALayerBehindIsLost) {
+  const Walls w = floor_only();
+  const double d = kLayer.d, k = kLayer.stiffness();
+  // Inside the wall but within d of its face: pushed back out, not lost.
+  const auto in = w.contact_all(Vec2(0.0, -0.5 * d));
+  EXPECT_FALSE(in.lost);
+  EXPECT_NEAR(in.acc.y(), k * 1.5 * d, kRel * k * d);
+  // Between d and 2d behind the face: gone through the wall.
+  EXPECT_TRUE(w.contact_all(Vec2(0.0, -1.5 * d)).lost);
+  // Beyond 2d the particle is taken to be on the far side of a solid at least
+  // 2d thick (walls.hpp), out of this wall's reach.
+  const auto far = w.contact_all(Vec2(0.0, -2.5 * d));
+  EXPECT_FALSE(far.lost);
+  EXPECT_EQ(far.acc.norm(), 0.0);
+}
+
+TEST(Walls, CellListsFindWhatTheReferenceFinds) {
+  // A reef-like bed with slopes and convex and concave vertices; every point
+  // near it gets the same force from the per-cell feature lists as from
+  // testing every feature (the same terms in the same order: equal bits).
+  const double d = 0.005;
+  const WallLayer layer{d, 1.0, 20.0};
+  Walls w({{"bed",
+            {Vec2(0.0, 0.5), Vec2(0.0, 0.0), Vec2(1.0, 0.0), Vec2(1.3, 0.1), Vec2(1.6, 0.1), Vec2(1.8, 0.0),
+             Vec2(2.5, 0.0), Vec2(2.5, 0.5)}}},
+          layer);
+  const double cell = 0.02;
+  const auto grid = Grid<2>::cover(Vec2(-0.1, -0.1), Vec2(2.6, 0.6), cell);
+  CellList<2> cells;
+  cells.setup(grid, 16);
+  w.bind(cells);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(-0.02, 2.52), uy(-0.02, 0.15);
+  int touched = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 x(ux(rng), uy(rng));
+    const auto a = w.contact(x, cells.rank_of_point(x));
+    const auto b = w.contact_all(x);
+    ASSERT_EQ(a.acc.x(), b.acc.x()) << x.transpose();
+    ASSERT_EQ(a.acc.y(), b.acc.y()) << x.transpose();
+    ASSERT_EQ(a.energy, b.energy);
+    ASSERT_EQ(a.lost, b.lost);
+    touched += b.acc.norm() > 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(touched, 100);  // the sample does reach into the layers
+}
+
+TEST(Walls, MovedLineActsWhereItWasMoved) {
+  // A paddle moved by an offset pushes exactly like a paddle built there.
+  const double d = kLayer.d;
+  Walls moving({{"paddle", {Vec2(0.0, 1.0), Vec2(0.0, 0.0)}}}, kLayer);
+  moving.make_moving(0);
+  moving.move(0, Vec2(0.01, 0.0));
+  const Walls built({{"paddle", {Vec2(0.01, 1.0), Vec2(0.01, 0.0)}}}, kLayer);
+  for (const double x : {0.01 + 0.2 * d, 0.01 + 0.7 * d, 0.01 - 1.5 * d}) {
+    const Vec2 p(x, 0.5);
+    const auto a = moving.contact_all(p), b = built.contact_all(p);
+    EXPECT_NEAR(a.acc.x(), b.acc.x(), kRel * kLayer.stiffness() * d) << x;
+    EXPECT_EQ(a.lost, b.lost);
+  }
+  EXPECT_GT(moving.contact_all(Vec2(0.01 + 0.5 * d, 0.5)).acc.x(), 0.0);  // water on the right of a downward line
+  EXPECT_EQ(moving.find("paddle"), 0);
+  EXPECT_EQ(moving.find("no-such-line"), -1);
+}
