@@ -126,8 +126,9 @@ int main(int argc, char** argv) {
       // Exactly `reefsph run reef-tank --set ...`, then the figures.
       scene = "reef-tank";
       sets.insert(sets.begin(), {"wave.case=" + tank_case, "scheme.name=" + tank_scheme});
-      if (tank_dp > 0.0) sets.push_back("particles.dp=" + std::to_string(tank_dp));
-      if (tank_duration > 0.0) sets.push_back("time.end=" + std::to_string(tank_duration));
+      // Shortest exact form: --dp 0.0000625 stays 6.25e-05, not 0.000063.
+      if (tank_dp > 0.0) sets.push_back("particles.dp=" + toml_text(Value(tank_dp)));
+      if (tank_duration > 0.0) sets.push_back("time.end=" + toml_text(Value(tank_duration)));
       if (out.empty()) out = "results/reef-tank-" + tank_case + "-" + tank_scheme;
     }
     Config cfg = open_scene(scene, sets);
@@ -155,7 +156,7 @@ int main(int argc, char** argv) {
       if (mpi->active()) std::cerr << " on " << domain->ranks() << " MPI rank(s) x " << threads << " thread(s)";
       std::cerr << "\n";
     }
-    const int rc = run_scene(sc, opt, *domain);
+    const int rc = run_scene(sc, opt, *domain, *mpi);
     if (rc == kSuccess && !quiet && lead) std::cerr << "reefsph: results in " << opt.out.string() << "\n";
     if (rc != kSuccess || !is_tank || !lead) return rc;
     return make_tank_figures(opt.out, tank_case, tank_scheme);

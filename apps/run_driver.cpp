@@ -14,7 +14,7 @@
 
 #include "apps/scene_report.hpp"
 #include "core/run/simulation.hpp"
-#include "parallel/mpi_domain.hpp"
+#include "parallel/mpi_session.hpp"
 #include "parallel/snapshot_writer.hpp"
 
 namespace reefsph {
@@ -225,48 +225,16 @@ class WaveRecorder {
 
 }  // namespace
 
-/// balance.csv: one row per load-balance check of a decomposed run.
-std::string balance_csv(std::span<const BalanceRecord> log) {
-  std::string text = "step,imbalance,imbalance_after,work_imbalance,max_particles,mean_particles,moved\n";
-  char line[160];
-  for (const auto& r : log) {
-    std::snprintf(line, sizeof line, "%ld,%.6f,%.6f,%.6f,%ld,%.1f,%d\n", r.step, r.imbalance, r.imbalance_after,
-                  r.work_imbalance, r.max_particles, r.mean_particles, r.moved ? 1 : 0);
-    text += line;
-  }
-  return text;
-}
-
-/// run.json's "parallel" entry at the end of a run (collective).
-nlohmann::ordered_json parallel_summary(Domain& domain, int threads, const Scene& scene) {
+/// run.json's "parallel" entry (collective): ranks, threads, and the
+/// decomposition's own summary.
+nlohmann::ordered_json parallel_summary(Domain& domain, int threads) {
   nlohmann::ordered_json j = {{"ranks", domain.ranks()}, {"threads", threads}};
-  const auto* mpi = dynamic_cast<const MpiDomain*>(&domain);
-  if (!mpi) return j;
-  const auto log = domain.balance_log();
-  double worst = 1.0, worst_after = 1.0, worst_work = 1.0;
-  long moves = 0;
-  for (std::size_t i = 0; i < log.size(); ++i) {
-    worst = std::max(worst, log[i].imbalance);
-    worst_after = std::max(worst_after, log[i].imbalance_after);
-    if (i > 0) worst_work = std::max(worst_work, log[i].work_imbalance);  // the first record is the set-up
-    moves += log[i].moved ? 1 : 0;
-  }
-  j["decomposition"] = "slabs along x, cell columns of 2h";
-  j["rebalance_interval"] = scene.parallel.rebalance_interval;
-  j["rebalance_tolerance"] = scene.parallel.rebalance_tolerance;
-  j["balance_checks"] = log.empty() ? 0 : log.size() - 1;
-  j["rebalances"] = moves;
-  j["max_imbalance"] = worst;
-  j["max_imbalance_after_rebalance"] = worst_after;
-  j["max_work_imbalance"] = worst_work;
-  j["slab_starts"] = std::vector<int>(mpi->slab_starts().begin(), mpi->slab_starts().end());
-  j["migrated_to_lower_ranks"] = domain.sum(mpi->migrated_down());
-  j["migrated_to_higher_ranks"] = domain.sum(mpi->migrated_up());
-  j["max_comm_seconds"] = domain.max(mpi->comm_seconds());
+  const nlohmann::ordered_json summary = to_json(domain.summary());
+  for (const auto& [k, v] : summary.items()) j[k] = v;
   return j;
 }
 
-int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain) {
+int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain, const MpiSession& session) {
   // Rank 0 writes every file but snapshots.h5, which all ranks write.
   const bool writer = domain.rank() == 0;
   if (writer) std::filesystem::create_directories(opt.out);
@@ -281,14 +249,14 @@ int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain) {
   run["started"] = utc_now();
   run["parameters"] = to_json(scene_report(scene));
   run["derived"] = to_json(derived_values(sim));
-  run["parallel"] = parallel_summary(domain, opt.threads, scene);
+  run["parallel"] = parallel_summary(domain, opt.threads);
   run["outputs"] = {"run.json", "diagnostics.csv", "snapshots.h5", "snapshots.xdmf"};
   if (!scene.gauges.points.empty()) {
     run["outputs"].push_back("gauges.csv");
     run["outputs"].push_back("waves.json");
   }
   if (sim.has_wave_maker()) run["outputs"].push_back("paddle.csv");
-  if (dynamic_cast<const MpiDomain*>(&domain)) run["outputs"].push_back("balance.csv");
+  for (const auto& rec : domain.records()) run["outputs"].push_back(rec.first);
   run["warnings"] = sim.warnings();
   if (writer)
     for (const auto& w : sim.warnings()) std::cerr << "reefsph: warning: " << w << "\n";
@@ -328,7 +296,8 @@ int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain) {
   std::optional<DiagnosticsCsv> diag;
   if (writer) diag.emplace(opt.out / "diagnostics.csv");
   WaveRecorder waves(opt.out, scene, sim.has_wave_maker(), writer);
-  SnapshotWriter snaps(opt.out, domain);
+  const auto snapshot_writer = session.make_snapshot_writer(opt.out);
+  SnapshotWriter& snaps = *snapshot_writer;
   const long total_steps = scene.steps();
   const double dt = sim.dt();
   // Output times are multiples of the intervals, taken at the first step at
@@ -397,9 +366,9 @@ int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain) {
                    {"snapshots", snaps.count()},
                    {"particle_steps_per_second",
                     wall > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / wall : 0.0}};
-  run["parallel"] = parallel_summary(domain, opt.threads, scene);
+  run["parallel"] = parallel_summary(domain, opt.threads);
   if (writer) {
-    if (!domain.balance_log().empty()) write_atomically(opt.out / "balance.csv", balance_csv(domain.balance_log()));
+    for (const auto& [name, text] : domain.records()) write_atomically(opt.out / name, text);
     if (sim.has_wave_maker() || !scene.gauges.points.empty())
       write_atomically(opt.out / "waves.json", waves.analysis(sim).dump(2) + "\n");
   }

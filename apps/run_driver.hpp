@@ -8,6 +8,7 @@
 
 #include "core/run/domain.hpp"
 #include "core/scene/scene.hpp"
+#include "parallel/mpi_session.hpp"
 
 namespace reefsph {
 
@@ -23,6 +24,6 @@ struct RunOptions {
 
 /// Run to scene.time.end on `domain` (every rank calls it); returns an
 /// ExitCode. Rank 0 writes the files, all ranks write snapshots.h5.
-int run_scene(const Scene& scene, const RunOptions& options, Domain& domain);
+int run_scene(const Scene& scene, const RunOptions& options, Domain& domain, const MpiSession& session);
 
 }  // namespace reefsph

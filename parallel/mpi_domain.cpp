@@ -2,6 +2,7 @@
 #include "parallel/mpi_domain.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <numeric>
 #include <stdexcept>
 
@@ -364,6 +365,43 @@ std::string MpiDomain::first_text(const std::string& local) {
 void MpiDomain::barrier() {
   CommTimer t(*this);
   check(MPI_Barrier(comm_), "MPI_Barrier");
+}
+
+Report MpiDomain::summary() {
+  double worst = 1.0, worst_after = 1.0, worst_work = 1.0;
+  long moves = 0;
+  for (std::size_t i = 0; i < log_.size(); ++i) {
+    worst = std::max(worst, log_[i].imbalance);
+    worst_after = std::max(worst_after, log_[i].imbalance_after);
+    if (i > 0) worst_work = std::max(worst_work, log_[i].work_imbalance);  // the first record is the set-up
+    moves += log_[i].moved ? 1 : 0;
+  }
+  Report r;
+  auto add = [&](const char* k, Value v) { r.values.emplace_back(k, std::move(v)); };
+  add("decomposition", std::string("slabs along x, cell columns of 2h"));
+  add("rebalance_interval", params_.rebalance_interval);
+  add("rebalance_tolerance", params_.rebalance_tolerance);
+  add("balance_checks", static_cast<long>(log_.empty() ? 0 : log_.size() - 1));
+  add("rebalances", moves);
+  add("max_imbalance", worst);
+  add("max_imbalance_after_rebalance", worst_after);
+  add("max_work_imbalance", worst_work);
+  add("slab_starts", std::vector<long>(start_.begin(), start_.end()));
+  add("migrated_to_lower_ranks", sum(migrated_down_));
+  add("migrated_to_higher_ranks", sum(migrated_up_));
+  add("max_comm_seconds", max(comm_s_));
+  return r;
+}
+
+std::vector<std::pair<std::string, std::string>> MpiDomain::records() const {
+  std::string text = "step,imbalance,imbalance_after,work_imbalance,max_particles,mean_particles,moved\n";
+  char line[160];
+  for (const auto& r : log_) {
+    std::snprintf(line, sizeof line, "%ld,%.6f,%.6f,%.6f,%ld,%.1f,%d\n", r.step, r.imbalance, r.imbalance_after,
+                  r.work_imbalance, r.max_particles, r.mean_particles, r.moved ? 1 : 0);
+    text += line;
+  }
+  return {{"balance.csv", text}};
 }
 
 }  // namespace reefsph

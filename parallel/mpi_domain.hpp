@@ -32,6 +32,19 @@
 
 namespace reefsph {
 
+/// One load-balance check: the owned-particle imbalance (max/mean over
+/// ranks) before it, the imbalance of the measured compute time since the
+/// previous check, and whether the slab boundaries moved.
+struct BalanceRecord {
+  long step = 0;
+  double imbalance = 1.0;        // max/mean owned particles, before any move
+  double imbalance_after = 1.0;  // the same, for the boundaries in force after the check
+  double work_imbalance = 1.0;   // max/mean compute seconds since the previous check
+  long max_particles = 0;
+  double mean_particles = 0.0;
+  bool moved = false;
+};
+
 class MpiDomain final : public Domain {
  public:
   MpiDomain(MPI_Comm comm, const ParallelParams& params);
@@ -53,7 +66,11 @@ class MpiDomain final : public Domain {
   void barrier() override;
   int rank() const override { return rank_; }
   int ranks() const override { return size_; }
-  std::span<const BalanceRecord> balance_log() const override { return log_; }
+  Report summary() override;
+  /// balance.csv: one row per load-balance check, the first the initial split.
+  std::vector<std::pair<std::string, std::string>> records() const override;
+  /// The load-balance checks so far.
+  std::span<const BalanceRecord> balance_log() const { return log_; }
 
   MPI_Comm comm() const { return comm_; }
   /// Slab starts, one per rank and the end (cell column indices).

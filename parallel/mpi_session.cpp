@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "parallel/mpi_domain.hpp"
+#include "parallel/snapshot_writer.hpp"
 
 namespace reefsph {
 
@@ -42,6 +43,10 @@ MpiSession::~MpiSession() {
 std::unique_ptr<Domain> MpiSession::make_domain(const Scene& scene) const {
   if (!active_) return std::make_unique<SerialDomain>();
   return std::make_unique<MpiDomain>(MPI_COMM_WORLD, scene.parallel);
+}
+
+std::unique_ptr<SnapshotWriter> MpiSession::make_snapshot_writer(const std::filesystem::path& dir) const {
+  return std::make_unique<SnapshotWriter>(dir, active_ ? MPI_COMM_WORLD : MPI_COMM_NULL);
 }
 
 void MpiSession::abort(int code) const {

@@ -6,12 +6,15 @@
 /// process without initialising MPI at all.
 #pragma once
 
+#include <filesystem>
 #include <memory>
 
 #include "core/run/domain.hpp"
 #include "core/scene/scene.hpp"
 
 namespace reefsph {
+
+class SnapshotWriter;
 
 class MpiSession {
  public:
@@ -29,6 +32,9 @@ class MpiSession {
   /// The run's domain: a slab decomposition over every process of the
   /// launch when active (even one), else the one-process SerialDomain.
   std::unique_ptr<Domain> make_domain(const Scene& scene) const;
+  /// The run's snapshots.h5 in `dir`: written collectively by every process
+  /// of the launch when active, else by this process alone.
+  std::unique_ptr<SnapshotWriter> make_snapshot_writer(const std::filesystem::path& dir) const;
   /// End every process of the launch (an error on some processes only).
   [[noreturn]] void abort(int code) const;
 

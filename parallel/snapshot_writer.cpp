@@ -41,12 +41,9 @@ void SnapshotWriter::write_dataset(std::int64_t where, const char* name, std::in
   H5Sclose(file_space);
 }
 
-SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, const Domain& domain) : dir_(dir) {
-  if (const auto* mpi = dynamic_cast<const MpiDomain*>(&domain)) {
-    comm_ = mpi->comm();
-    rank_ = mpi->rank();
-  }
+SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm) : dir_(dir), comm_(comm) {
   if (comm_ != MPI_COMM_NULL) {
+    MPI_Comm_rank(comm_, &rank_);
     access_ = H5Pcreate(H5P_FILE_ACCESS);
     check(H5Pset_fapl_mpio(access_, comm_, MPI_INFO_NULL), "H5Pset_fapl_mpio");
     transfer_ = H5Pcreate(H5P_DATASET_XFER);

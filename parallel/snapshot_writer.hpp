@@ -29,8 +29,9 @@ namespace reefsph {
 
 class SnapshotWriter {
  public:
-  /// Creates DIR/snapshots.h5 (collective when `domain` is an MpiDomain).
-  SnapshotWriter(const std::filesystem::path& dir, const Domain& domain);
+  /// Creates DIR/snapshots.h5: collective over `comm`, or by this process
+  /// alone with MPI_COMM_NULL.
+  SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm);
   ~SnapshotWriter();
   SnapshotWriter(const SnapshotWriter&) = delete;
   SnapshotWriter& operator=(const SnapshotWriter&) = delete;

@@ -19,24 +19,14 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/particles/cell_list.hpp"
 #include "core/particles/particles.hpp"
+#include "core/scene/keys.hpp"
 
 namespace reefsph {
-
-/// One load-balance check: the owned-particle imbalance (max/mean over
-/// ranks) before it, the imbalance of the measured compute time since the
-/// previous check, and whether the slab boundaries moved.
-struct BalanceRecord {
-  long step = 0;
-  double imbalance = 1.0;        // max/mean owned particles, before any move
-  double imbalance_after = 1.0;  // the same, for the boundaries in force after the check
-  double work_imbalance = 1.0;   // max/mean compute seconds since the previous check
-  long max_particles = 0;
-  double mean_particles = 0.0;
-  bool moved = false;
-};
 
 class Domain {
  public:
@@ -70,8 +60,12 @@ class Domain {
   virtual void barrier() = 0;
   virtual int rank() const = 0;
   virtual int ranks() const = 0;
-  /// The load-balance checks so far (empty without a decomposition).
-  virtual std::span<const BalanceRecord> balance_log() const { return {}; }
+  /// What run.json records of the decomposition (collective): for slabs,
+  /// the load-balance summary; empty for one process.
+  virtual Report summary() { return {}; }
+  /// Files the decomposition keeps beside the results, as (name, text), e.g.
+  /// balance.csv; none for one process.
+  virtual std::vector<std::pair<std::string, std::string>> records() const { return {}; }
 };
 
 /// One process owns everything; no halo.

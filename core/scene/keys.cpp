@@ -35,7 +35,14 @@ std::string quoted(const std::string& v) {
   return s + "\"";
 }
 
-std::string point_text(const Vec2& p) { return "[" + number_text(p.x()) + ", " + number_text(p.y()) + "]"; }
+std::string point_text(const Vec2& p) {
+  std::string s = "[";
+  s += number_text(p.x());
+  s += ", ";
+  s += number_text(p.y());
+  s += "]";
+  return s;
+}
 
 }  // namespace
 
@@ -49,12 +56,26 @@ std::string toml_text(const Value& v) {
     std::string operator()(const Vec2& p) const { return point_text(p); }
     std::string operator()(const std::vector<Vec2>& ps) const {
       std::string s = "[";
-      for (std::size_t i = 0; i < ps.size(); ++i) s += (i ? ", " : "") + point_text(ps[i]);
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (i) s += ", ";
+        s += point_text(ps[i]);
+      }
+      return s + "]";
+    }
+    std::string operator()(const std::vector<long>& is) const {
+      std::string s = "[";
+      for (std::size_t i = 0; i < is.size(); ++i) {
+        if (i) s += ", ";
+        s += std::to_string(is[i]);
+      }
       return s + "]";
     }
     std::string operator()(const std::vector<std::string>& ss) const {
       std::string s = "[";
-      for (std::size_t i = 0; i < ss.size(); ++i) s += (i ? ", " : "") + quoted(ss[i]);
+      for (std::size_t i = 0; i < ss.size(); ++i) {
+        if (i) s += ", ";
+        s += quoted(ss[i]);
+      }
       return s + "]";
     }
   };
@@ -67,11 +88,21 @@ std::string toml_text(const Report& r, const std::string& prefix) {
   auto dotted = [&](const std::string& k) { return prefix.empty() ? k : prefix + "." + k; };
   for (const auto& [k, t] : r.tables) {
     const std::string name = dotted(k);
-    out += (out.empty() ? "" : "\n") + std::string("[") + name + "]\n" + toml_text(t, name);
+    if (!out.empty()) out += "\n";
+    out += "[";
+    out += name;
+    out += "]\n";
+    out += toml_text(t, name);
   }
   for (const auto& [k, list] : r.arrays) {
     const std::string name = dotted(k);
-    for (const auto& t : list) out += (out.empty() ? "" : "\n") + std::string("[[") + name + "]]\n" + toml_text(t, name);
+    for (const auto& t : list) {
+      if (!out.empty()) out += "\n";
+      out += "[[";
+      out += name;
+      out += "]]\n";
+      out += toml_text(t, name);
+    }
   }
   return out;
 }

@@ -27,8 +27,8 @@
 namespace reefsph {
 
 /// A resolved value, as reported. monostate: an optional key that is absent.
-using Value =
-    std::variant<std::monostate, bool, long, double, std::string, Vec2, std::vector<Vec2>, std::vector<std::string>>;
+using Value = std::variant<std::monostate, bool, long, double, std::string, Vec2, std::vector<Vec2>,
+                           std::vector<std::string>, std::vector<long>>;
 
 /// TOML text of a value: numbers in their shortest exact form (a float
 /// always with a '.' or an exponent), strings quoted, points as [x, y].
