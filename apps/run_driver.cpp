@@ -14,6 +14,7 @@
 
 #include "apps/scene_report.hpp"
 #include "core/run/simulation.hpp"
+#include "core/waves/analysis.hpp"
 #include "parallel/mpi_session.hpp"
 #include "parallel/snapshot_writer.hpp"
 
@@ -122,10 +123,12 @@ class WaveRecorder {
       paddle_.flush();
     }
   }
-  /// Zero up-crossing analysis of every gauge after the ramp has passed it.
+  /// waves.json: the target wave and the analysis of every record
+  /// (core/waves/analysis.hpp).
   nlohmann::ordered_json analysis(const Simulation& sim) const {
     nlohmann::ordered_json j;
     const auto& w = sc_.wave;
+    std::optional<WaveTiming> timing;
     if (w.enabled) {
       j["target"] = {{"case", name_of(w.wave_case)},
                      {"height", w.height},
@@ -133,81 +136,34 @@ class WaveRecorder {
                      {"depth", w.depth},
                      {"wave_number", sim.wave_number()},
                      {"piston_transfer_A", sim.transfer()}};
+      timing = WaveTiming{sim.target().omega(), sim.wave_number(), w.depth, w.ramp_periods * w.period,
+                          sim.paddle_scene_x()};
     }
-    // A gauge is read from the end of the ramp plus the time the wave front
-    // needs to reach it at the linear group velocity.
-    double cg = 0.0, ramp_end = 0.0;
-    if (w.enabled) {
-      const double K = sim.wave_number(), kd = K * w.depth;
-      cg = 0.5 * (1.0 + 2.0 * kd / std::sinh(2.0 * kd)) * sim.target().omega() / K;
-      ramp_end = w.ramp_periods * w.period;
-    }
-    auto analysed_from = [&](double x) {
-      return ramp_end + (cg > 0.0 ? std::abs(x - sim.paddle_scene_x()) / cg : 0.0);
-    };
-    std::map<std::string, double> mean_h;
+    const WaveAnalysis a = analyse_waves(times_, records_, sc_.gauges.points, timing, sc_.gauges.reflection_pair);
+    if (a.reference_gauge) j["reference_gauge"] = *a.reference_gauge;
     auto gauges = nlohmann::ordered_json::object();
-    for (std::size_t i = 0; i < records_.size(); ++i) {
-      const auto& [name, x, on_paddle] = sc_.gauges.points[i];
-      const double from = analysed_from(x);
-      std::vector<double> t, e;
-      for (std::size_t k = 0; k < times_.size(); ++k)
-        if (std::isfinite(records_[i][k])) {
-          t.push_back(times_[k]);
-          e.push_back(records_[i][k]);
-        }
-      // Ripples smaller than a fifth of the record's rms (7% of the height of
-      // a regular wave) do not split waves.
-      double m = 0.0, m2 = 0.0, k = 0.0;
-      for (std::size_t q = 0; q < t.size(); ++q)
-        if (t[q] >= from) {
-          m += e[q];
-          m2 += e[q] * e[q];
-          k += 1.0;
-        }
-      const double band = k > 0.0 ? 0.2 * std::sqrt(std::max(0.0, m2 / k - (m / k) * (m / k))) : 0.0;
-      const auto waves = zero_upcrossing(t, e, from, band);
-      double hs = 0.0, ts = 0.0;
+    for (const auto& g : a.gauges) {
+      nlohmann::ordered_json o = {
+          {"x", g.x}, {"analysed_from", g.analysed_from}, {"crossing_band", g.crossing_band}, {"waves", g.waves.size()}};
+      if (g.mean_height) {
+        o["mean_height"] = *g.mean_height;
+        o["mean_period"] = *g.mean_period;
+      }
       auto heights = nlohmann::ordered_json::array();
-      for (const auto& wv : waves) {
-        hs += wv.height;
-        ts += wv.period;
-        heights.push_back({{"start", wv.start}, {"height", wv.height}, {"period", wv.period}});
-      }
-      const double n = static_cast<double>(waves.size());
-      nlohmann::ordered_json g = {{"x", x}, {"analysed_from", from}, {"crossing_band", band}, {"waves", waves.size()}};
-      if (n > 0) {
-        g["mean_height"] = hs / n;
-        g["mean_period"] = ts / n;
-        mean_h[name] = hs / n;
-      }
-      g["zero_upcrossing"] = heights;
-      gauges[name] = g;
-    }
-    if (mean_h.count("W2") && mean_h["W2"] > 0.0) {
-      j["reference_gauge"] = "W2";
-      for (auto& [name, g] : gauges.items())
-        if (mean_h.count(name)) g["ratio_to_W2"] = mean_h[name] / mean_h["W2"];
+      for (const auto& wv : g.waves) heights.push_back({{"start", wv.start}, {"height", wv.height}, {"period", wv.period}});
+      o["zero_upcrossing"] = heights;
+      if (g.ratio_to_reference) o["ratio_to_W2"] = *g.ratio_to_reference;
+      gauges[g.name] = o;
     }
     j["gauges"] = gauges;
-    const auto& pair = sc_.gauges.reflection_pair;
-    if (w.enabled && pair.size() == 2 && !times_.empty()) {
-      std::size_t i1 = 0, i2 = 0;
-      for (std::size_t i = 0; i < sc_.gauges.points.size(); ++i) {
-        if (sc_.gauges.points[i].name == pair[0]) i1 = i;
-        if (sc_.gauges.points[i].name == pair[1]) i2 = i;
-      }
-      const double x1 = sc_.gauges.points[i1].x, x2 = sc_.gauges.points[i2].x;
-      const double from = std::max(analysed_from(x1), analysed_from(x2));
-      nlohmann::ordered_json refl = {{"gauges", pair}};
-      try {
-        const Reflection rf = two_gauge_reflection(times_, records_[i1], records_[i2], x1, x2, sim.target().omega(),
-                                                   sim.wave_number(), from, times_.back());
-        refl["window"] = {rf.t_from, rf.t_to};
-        refl["incident_height"] = rf.incident_height;
-        refl["reflected_height"] = rf.reflected_height;
-        refl["coefficient"] = rf.coefficient;
-      } catch (const std::invalid_argument&) {
+    if (a.reflection) {
+      nlohmann::ordered_json refl = {{"gauges", a.reflection->gauges}};
+      if (const auto& rf = a.reflection->result) {
+        refl["window"] = {rf->t_from, rf->t_to};
+        refl["incident_height"] = rf->incident_height;
+        refl["reflected_height"] = rf->reflected_height;
+        refl["coefficient"] = rf->coefficient;
+      } else {
         refl["note"] = "run too short: less than one period after the ramp reached both gauges";
       }
       j["reflection"] = refl;
@@ -272,7 +228,7 @@ int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain, const M
     const auto ts = Clock::now();
     if (!opt.quiet && writer)
       std::cerr << "reefsph: settling for " << scene.settle.time << " s of simulated time before t = 0 ("
-                << std::lround(scene.settle.time / sim.dt()) << " steps)\n";
+                << scene.settle_steps() << " steps)\n";
     long settle_steps = 0;
     try {
       settle_steps = sim.settle();
@@ -298,7 +254,6 @@ int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain, const M
   WaveRecorder waves(opt.out, scene, sim.has_wave_maker(), writer);
   const auto snapshot_writer = session.make_snapshot_writer(opt.out);
   SnapshotWriter& snaps = *snapshot_writer;
-  const long total_steps = scene.steps();
   const double dt = sim.dt();
   // Output times are multiples of the intervals, taken at the first step at
   // or after them (within half a step).
@@ -329,9 +284,8 @@ int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain, const M
   std::string message;
   double wall = 0.0;
   try {
-    for (long s = 0; s < total_steps; ++s) {
-      sim.step();
-      const bool last = s + 1 == total_steps;
+    sim.run_until(scene.steps(), [&](long done, long total) {
+      const bool last = done == total;
       if (due(scene.output.diagnostics_interval, next_diag) || last) write_diagnostics();
       if (due(scene.gauges.interval, next_gauge)) waves.write(sim);
       if ((scene.output.snapshot_interval > 0.0 && due(scene.output.snapshot_interval, next_snap)) || last)
@@ -340,12 +294,12 @@ int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain, const M
       if (progress && (now - last_progress > std::chrono::milliseconds(500) || last)) {
         last_progress = now;
         const double el = std::chrono::duration<double>(now - t0).count();
-        const double rate = static_cast<double>(s + 1) / el;
+        const double rate = static_cast<double>(done) / el;
         std::fprintf(stderr, "\r  t = %.4f s  %5.1f%%  %8.0f steps/s  ETA %s   ", sim.state().time,
-                     100.0 * static_cast<double>(s + 1) / static_cast<double>(total_steps), rate,
-                     duration(static_cast<double>(total_steps - s - 1) / rate).c_str());
+                     100.0 * static_cast<double>(done) / static_cast<double>(total), rate,
+                     duration(static_cast<double>(total - done) / rate).c_str());
       }
-    }
+    });
     if (progress) std::fprintf(stderr, "\n");
   } catch (const InstabilityError& e) {
     if (progress) std::fprintf(stderr, "\n");

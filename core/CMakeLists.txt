@@ -20,7 +20,9 @@ add_library(reefsph_core STATIC
   scene/config.cpp
   scene/keys.cpp
   scene/scene.cpp
+  waves/analysis.cpp
   waves/gauges.cpp
+  waves/wave_maker.cpp
   waves/waves.cpp
 )
 add_library(reefsph::core ALIAS reefsph_core)

@@ -1,5 +1,6 @@
 # reefsph::parallel: everything that talks to MPI or (parallel) HDF5.
 add_library(reefsph_parallel STATIC
+  halo_plan.cpp
   mpi_domain.cpp
   mpi_session.cpp
   snapshot_writer.cpp

@@ -195,75 +195,47 @@ void MpiDomain::migrate(ParticleSet<2>& ps) {
 
 void MpiDomain::build_halo(ParticleSet<2>& ps) {
   const std::size_t n = ps.owned();
-  export_[0].clear();
-  export_[1].clear();
+  plan_.clear();
   const auto x = ps.x(0);
   for (std::size_t i = 0; i < n; ++i) {
     const int c = column_of(x[i]);
-    if (nb_[0] != MPI_PROC_NULL && c == first_) export_[0].push_back(static_cast<std::uint32_t>(i));
-    if (nb_[1] != MPI_PROC_NULL && c == last_ - 1) export_[1].push_back(static_cast<std::uint32_t>(i));
+    if (nb_[0] != MPI_PROC_NULL && c == first_) plan_.add_export(0, static_cast<std::uint32_t>(i));
+    if (nb_[1] != MPI_PROC_NULL && c == last_ - 1) plan_.add_export(1, static_cast<std::uint32_t>(i));
   }
-  for (int s = 0; s < 2; ++s) {
-    auto& buf = halo_send_[s];
-    buf.resize(export_[s].size() * kW);
-    for (std::size_t k = 0; k < export_[s].size(); ++k) ps.pack(export_[s][k], buf.data() + k * kW);
-  }
+  for (int s = 0; s < 2; ++s) plan_.gather_packed(ps, s, halo_send_[s]);
+  int import_n[2];
   {
     CommTimer t(*this);
-    const int send_n[2] = {static_cast<int>(export_[0].size()), static_cast<int>(export_[1].size())};
-    swap_counts(send_n, import_n_, kTagCount);
-    for (int s = 0; s < 2; ++s) halo_recv_[s].resize(static_cast<std::size_t>(import_n_[s]) * kW);
+    const int send_n[2] = {static_cast<int>(plan_.exports(0)), static_cast<int>(plan_.exports(1))};
+    swap_counts(send_n, import_n, kTagCount);
+    for (int s = 0; s < 2; ++s) halo_recv_[s].resize(static_cast<std::size_t>(import_n[s]) * kW);
     const double* const send[2] = {halo_send_[0].data(), halo_send_[1].data()};
     double* const recv[2] = {halo_recv_[0].data(), halo_recv_[1].data()};
-    swap_data(send, send_n, recv, import_n_, particle_, kTagHalo);
+    swap_data(send, send_n, recv, import_n, particle_, kTagHalo);
   }
-  const std::size_t halo = static_cast<std::size_t>(import_n_[0] + import_n_[1]);
-  ps.resize(n + halo);
-  import_pos_.resize(halo);
-  std::size_t k = 0;
-  for (int s = 0; s < 2; ++s)
-    for (int q = 0; q < import_n_[s]; ++q, ++k) {
-      import_pos_[k] = static_cast<std::uint32_t>(n + k);
-      ps.unpack(n + k, halo_recv_[s].data() + static_cast<std::size_t>(q) * kW);
-    }
+  plan_.set_imports(n, import_n[0], import_n[1]);
+  ps.resize(n + plan_.halo());
+  for (int s = 0; s < 2; ++s) plan_.scatter_packed(ps, s, halo_recv_[s]);
   ps.set_owned(n);
 }
 
-void MpiDomain::reordered(std::span<const std::uint32_t> perm) {
-  inverse_.resize(perm.size());
-  for (std::size_t i = 0; i < perm.size(); ++i) inverse_[perm[i]] = static_cast<std::uint32_t>(i);
-  for (auto& ex : export_)
-    for (auto& e : ex) e = inverse_[e];
-  for (auto& p : import_pos_) p = inverse_[p];
-}
+void MpiDomain::reordered(std::span<const std::uint32_t> perm) { plan_.reorder(perm); }
 
 void MpiDomain::refresh_halo(ParticleSet<2>& ps, std::span<const int> fields) {
-  const std::size_t nf = fields.size();
+  const int w = static_cast<int>(fields.size());
   for (int s = 0; s < 2; ++s) {
-    auto& buf = halo_send_[s];
-    buf.resize(export_[s].size() * nf);
-    for (std::size_t f = 0; f < nf; ++f) {
-      const double* col = ps.data(fields[f]);
-      for (std::size_t k = 0; k < export_[s].size(); ++k) buf[k * nf + f] = col[export_[s][k]];
-    }
-    halo_recv_[s].resize(static_cast<std::size_t>(import_n_[s]) * nf);
+    plan_.gather(ps, fields, s, halo_send_[s]);
+    halo_recv_[s].resize(static_cast<std::size_t>(plan_.imports(s) * w));
   }
   {
     CommTimer t(*this);
-    const int w = static_cast<int>(nf);
-    const int send_n[2] = {static_cast<int>(export_[0].size()) * w, static_cast<int>(export_[1].size()) * w};
-    const int recv_n[2] = {import_n_[0] * w, import_n_[1] * w};
+    const int send_n[2] = {static_cast<int>(plan_.exports(0)) * w, static_cast<int>(plan_.exports(1)) * w};
+    const int recv_n[2] = {plan_.imports(0) * w, plan_.imports(1) * w};
     const double* const send[2] = {halo_send_[0].data(), halo_send_[1].data()};
     double* const recv[2] = {halo_recv_[0].data(), halo_recv_[1].data()};
     swap_data(send, send_n, recv, recv_n, MPI_DOUBLE, kTagField);
   }
-  std::size_t k = 0;
-  for (int s = 0; s < 2; ++s)
-    for (int q = 0; q < import_n_[s]; ++q, ++k) {
-      const std::size_t pos = import_pos_[k];
-      for (std::size_t f = 0; f < nf; ++f)
-        ps.data(fields[f])[pos] = halo_recv_[s][static_cast<std::size_t>(q) * nf + f];
-    }
+  for (int s = 0; s < 2; ++s) plan_.scatter(ps, fields, s, halo_recv_[s]);
 }
 
 void MpiDomain::column_counts(const ParticleSet<2>& ps, std::vector<long>& out) {

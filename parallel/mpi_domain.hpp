@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "core/run/domain.hpp"
+#include "parallel/halo_plan.hpp"
 #include "core/scene/scene.hpp"
 
 namespace reefsph {
@@ -124,11 +125,7 @@ class MpiDomain final : public Domain {
   std::vector<int> dest_;
   std::vector<int> send_count_, recv_count_, send_displ_, recv_displ_, fill_;
   std::vector<double> send_buf_, recv_buf_;
-  // Halo plan: side 0 is the lower neighbour (rank - 1), side 1 the upper.
-  std::vector<std::uint32_t> export_[2];
-  std::vector<std::uint32_t> import_pos_;  // halo slots, side 0's imports first
-  int import_n_[2] = {0, 0};
-  std::vector<std::uint32_t> inverse_;
+  HaloPlan plan_;  // side 0 is the lower neighbour (rank - 1), side 1 the upper
   std::vector<double> halo_send_[2], halo_recv_[2];
   // Load balance.
   std::vector<long> counts_, counts_local_, timed_cost_;

@@ -7,13 +7,20 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "parallel/mpi_domain.hpp"
 
 namespace reefsph {
 
 namespace {
+static_assert(sizeof(hid_t) == sizeof(H5Handle::Id), "H5Handle holds a hid_t");
+
 void check(herr_t e, const char* what) {
   if (e < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
+}
+/// `id` held by a handle that closes it with `closer`; a negative id (the
+/// call failed) throws, naming `what`.
+H5Handle hold(hid_t id, herr_t (*closer)(hid_t), const std::string& what) {
+  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  return H5Handle(id, closer);
 }
 }  // namespace
 
@@ -24,45 +31,39 @@ void SnapshotWriter::write_dataset(std::int64_t where, const char* name, std::in
                                    std::size_t n, std::size_t cols) const {
   const int rank = cols == 1 ? 1 : 2;
   hsize_t dims[2] = {total_, cols};
-  const hid_t file_space = H5Screate_simple(rank, dims, nullptr);
-  const hid_t ds = H5Dcreate2(where, name, type, file_space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (ds < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
+  const H5Handle file_space = hold(H5Screate_simple(rank, dims, nullptr), H5Sclose, "H5Screate_simple");
+  const H5Handle ds = hold(H5Dcreate2(where, name, type, file_space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                           H5Dclose, std::string("creating dataset ") + name);
   hsize_t start[2] = {offset_, 0}, count[2] = {n, cols};
-  const hid_t mem_space = H5Screate_simple(rank, count, nullptr);
+  const H5Handle mem_space = hold(H5Screate_simple(rank, count, nullptr), H5Sclose, "H5Screate_simple");
   if (n > 0) {
-    check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr), "H5Sselect_hyperslab");
+    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr),
+          "H5Sselect_hyperslab");
   } else {
-    H5Sselect_none(file_space);
-    H5Sselect_none(mem_space);
+    H5Sselect_none(file_space.get());
+    H5Sselect_none(mem_space.get());
   }
-  if (total_ > 0) check(H5Dwrite(ds, type, mem_space, file_space, transfer_, data), "H5Dwrite");
-  H5Sclose(mem_space);
-  H5Dclose(ds);
-  H5Sclose(file_space);
+  if (total_ > 0)
+    check(H5Dwrite(ds.get(), type, mem_space.get(), file_space.get(), transfer_.get(), data), "H5Dwrite");
 }
 
-SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm) : dir_(dir), comm_(comm) {
+SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm)
+    : dir_(dir), access_(H5P_DEFAULT, nullptr), transfer_(H5P_DEFAULT, nullptr), comm_(comm) {
   if (comm_ != MPI_COMM_NULL) {
     MPI_Comm_rank(comm_, &rank_);
-    access_ = H5Pcreate(H5P_FILE_ACCESS);
-    check(H5Pset_fapl_mpio(access_, comm_, MPI_INFO_NULL), "H5Pset_fapl_mpio");
-    transfer_ = H5Pcreate(H5P_DATASET_XFER);
-    check(H5Pset_dxpl_mpio(transfer_, H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
+    access_ = hold(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate");
+    check(H5Pset_fapl_mpio(access_.get(), comm_, MPI_INFO_NULL), "H5Pset_fapl_mpio");
+    transfer_ = hold(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "H5Pcreate");
+    check(H5Pset_dxpl_mpio(transfer_.get(), H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
   }
   const auto path = (dir_ / "snapshots.h5").string();
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access_);
-  if (file_ < 0) throw std::runtime_error("cannot create " + path);
-  const hid_t g = H5Gcreate2(file_, "/snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  H5Gclose(g);
-  H5Fclose(file_);
-  file_ = -1;
+  H5Handle file = hold(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access_.get()), H5Fclose,
+                       "creating " + path);
+  hold(H5Gcreate2(file.get(), "/snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "creating /snapshots");
+  check(file.close(), "H5Fclose");
 }
 
-SnapshotWriter::~SnapshotWriter() {
-  if (file_ >= 0) H5Fclose(file_);
-  if (access_ != H5P_DEFAULT) H5Pclose(access_);
-  if (transfer_ != H5P_DEFAULT) H5Pclose(transfer_);
-}
+SnapshotWriter::~SnapshotWriter() = default;
 
 // The file is open only while a snapshot is written: between snapshots it is
 // closed and complete, so it can be read during a run and survives a crash.
@@ -84,42 +85,39 @@ void SnapshotWriter::write(const SimState& st) {
   std::snprintf(name, sizeof name, "%06zu", entries_.size());
   const std::string group = std::string("/snapshots/") + name;
   const auto path = (dir_ / "snapshots.h5").string();
-  file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, access_);
-  if (file_ < 0) throw std::runtime_error("cannot reopen " + path);
-  const hid_t g = H5Gcreate2(file_, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (g < 0) throw std::runtime_error("HDF5: cannot create group " + group);
+  H5Handle file = hold(H5Fopen(path.c_str(), H5F_ACC_RDWR, access_.get()), H5Fclose, "reopening " + path);
+  H5Handle g =
+      hold(H5Gcreate2(file.get(), group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "creating " + group);
   {
-    const hid_t sp = H5Screate(H5S_SCALAR);
-    const hid_t a = H5Acreate2(g, "time", H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
-    check(H5Awrite(a, H5T_NATIVE_DOUBLE, &st.time), "H5Awrite time");
-    H5Aclose(a);
-    const hid_t b = H5Acreate2(g, "step", H5T_NATIVE_LONG, sp, H5P_DEFAULT, H5P_DEFAULT);
-    check(H5Awrite(b, H5T_NATIVE_LONG, &st.step), "H5Awrite step");
-    H5Aclose(b);
-    H5Sclose(sp);
+    const H5Handle sp = hold(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
+    const H5Handle a =
+        hold(H5Acreate2(g.get(), "time", H5T_NATIVE_DOUBLE, sp.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "time");
+    check(H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &st.time), "H5Awrite time");
+    const H5Handle b =
+        hold(H5Acreate2(g.get(), "step", H5T_NATIVE_LONG, sp.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "step");
+    check(H5Awrite(b.get(), H5T_NATIVE_LONG, &st.step), "H5Awrite step");
   }
   ids_.assign(ps.id().begin(), ps.id().begin() + static_cast<long>(n));
-  write_dataset(g, "id", H5T_NATIVE_UINT64, ids_.data(), n, 1);
+  write_dataset(g.get(), "id", H5T_NATIVE_UINT64, ids_.data(), n, 1);
   buf_.resize(2 * n);
   for (int field = 0; field < 2; ++field) {
     for (std::size_t i = 0; i < n; ++i)
       for (int d = 0; d < 2; ++d) buf_[2 * i + d] = field == 0 ? ps.x(d)[i] : ps.v(d)[i];
-    write_dataset(g, field == 0 ? "position" : "velocity", H5T_NATIVE_DOUBLE, buf_.data(), n, 2);
+    write_dataset(g.get(), field == 0 ? "position" : "velocity", H5T_NATIVE_DOUBLE, buf_.data(), n, 2);
   }
   // Vertex connectivity 0..N-1, shared by every snapshot of N particles:
   // ParaView draws points only as cells, and XDMF's Polyvertex topology
   // needs it explicitly.
   const std::string vertices = "vertices_" + std::to_string(total_);
-  if (H5Lexists(file_, vertices.c_str(), H5P_DEFAULT) <= 0) {
+  if (H5Lexists(file.get(), vertices.c_str(), H5P_DEFAULT) <= 0) {
     ids_.resize(n);
     for (std::size_t i = 0; i < n; ++i) ids_[i] = offset_ + i;
-    write_dataset(file_, vertices.c_str(), H5T_NATIVE_UINT64, ids_.data(), n, 1);
+    write_dataset(file.get(), vertices.c_str(), H5T_NATIVE_UINT64, ids_.data(), n, 1);
   }
-  write_dataset(g, "density", H5T_NATIVE_DOUBLE, ps.rho().data(), n, 1);
-  write_dataset(g, "pressure", H5T_NATIVE_DOUBLE, ps.p().data(), n, 1);
-  H5Gclose(g);
-  check(H5Fclose(file_), "H5Fclose");
-  file_ = -1;
+  write_dataset(g.get(), "density", H5T_NATIVE_DOUBLE, ps.rho().data(), n, 1);
+  write_dataset(g.get(), "pressure", H5T_NATIVE_DOUBLE, ps.p().data(), n, 1);
+  check(g.close(), "H5Gclose");
+  check(file.close(), "H5Fclose");
   entries_.push_back({group, st.time, static_cast<std::size_t>(total_)});
   if (rank_ == 0) write_xdmf();
 }

@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "core/run/domain.hpp"
 #include "core/run/state.hpp"
+#include "parallel/h5_handle.hpp"
 
 namespace reefsph {
 
@@ -50,8 +50,7 @@ class SnapshotWriter {
     std::size_t n;
   };
   std::filesystem::path dir_;
-  std::int64_t file_ = -1;                  // hid_t
-  std::int64_t access_ = 0, transfer_ = 0;  // property lists (H5P_DEFAULT = 0 in serial)
+  H5Handle access_, transfer_;  // property lists (H5P_DEFAULT, not closed, in serial)
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0;
   unsigned long long total_ = 0, offset_ = 0;  // rows of this snapshot: all, and before this rank's

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/waves/analysis.hpp"
 #include "core/waves/waves.hpp"
 
 using namespace reefsph;
@@ -134,4 +135,53 @@ TEST(Waves, TwoGaugeReflectionSeparatesIncidentAndReflected) {
     e2[i] = aI * std::cos(omega * t[i] - K * x2);
   }
   EXPECT_LT(two_gauge_reflection(t, e1, e2, x1, x2, omega, K, 4.0, 29.0).coefficient, 1e-3);
+}
+
+TEST(WaveAnalysis, ProgressiveWaveKeepsItsHeightPeriodAndArrival) {
+  // A regular linear wave travelling at its phase speed past three gauges,
+  // sampled 200 times a period. The analysis must find its height at every
+  // gauge (sampling misses the crest by at most 1 - cos(pi/200) = 1.2e-4 of
+  // the amplitude), its period, a ratio of 1 to W2, no reflection, and time
+  // each gauge's window from the ramp's end plus x over the group velocity.
+  const double H = 0.04, T = 1.5, depth = 0.35, g = 9.81;
+  const double omega = 2.0 * std::numbers::pi / T;
+  const double K = wave_number(omega, depth, g);
+  const double c = omega / K;
+  const WaveTiming timing{omega, K, depth, 2.0 * T, 0.0};
+  const std::vector<GaugePoint> points{{"W1", 0.0, false}, {"W2", 1.0, false}, {"W3", 1.6, false}};
+  std::vector<double> times;
+  std::vector<std::vector<double>> records(points.size());
+  for (int k = 0; k < 200 * 16; ++k) {
+    const double t = k * T / 200.0;
+    times.push_back(t);
+    for (std::size_t i = 0; i < points.size(); ++i)
+      records[i].push_back(0.5 * H * std::sin(omega * (t - points[i].x / c)));
+  }
+  const WaveAnalysis a = analyse_waves(times, records, points, timing, {"W1", "W3"});
+  ASSERT_EQ(a.gauges.size(), 3u);
+  ASSERT_TRUE(a.reference_gauge.has_value());
+  const double kd = K * depth, cg = 0.5 * (1.0 + 2.0 * kd / std::sinh(2.0 * kd)) * c;
+  for (const auto& ga : a.gauges) {
+    EXPECT_DOUBLE_EQ(ga.analysed_from, 2.0 * T + ga.x / cg) << ga.name;
+    ASSERT_TRUE(ga.mean_height.has_value()) << ga.name;
+    EXPECT_NEAR(*ga.mean_height, H, 2e-4 * H) << ga.name;
+    EXPECT_NEAR(*ga.mean_period, T, 1e-3 * T) << ga.name;
+    EXPECT_NEAR(*ga.ratio_to_reference, 1.0, 3e-4) << ga.name;
+    EXPECT_GE(ga.waves.size(), 10u) << ga.name;
+  }
+  ASSERT_TRUE(a.reflection && a.reflection->result);
+  EXPECT_NEAR(a.reflection->result->incident_height, H, 0.01 * H);
+  EXPECT_LT(a.reflection->result->coefficient, 0.01);
+}
+
+TEST(WaveAnalysis, DryGaugeHasNoWavesAndNoReference) {
+  const std::vector<GaugePoint> points{{"W2", 1.0, false}};
+  const std::vector<double> times{0.0, 0.1, 0.2};
+  const std::vector<std::vector<double>> records{{NAN, NAN, NAN}};
+  const WaveAnalysis a = analyse_waves(times, records, points, std::nullopt, {});
+  ASSERT_EQ(a.gauges.size(), 1u);
+  EXPECT_TRUE(a.gauges[0].waves.empty());
+  EXPECT_FALSE(a.gauges[0].mean_height.has_value());
+  EXPECT_FALSE(a.reference_gauge.has_value());
+  EXPECT_FALSE(a.reflection.has_value());
 }

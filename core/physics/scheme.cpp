@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 
+#include "core/physics/integrators.hpp"
 #include "core/physics/kernels.hpp"
 #include "core/particles/neighbour_list.hpp"
 #include "core/physics/pair_terms.hpp"
@@ -121,11 +122,9 @@ void continuity_pass(StepContext& ctx, const Kernel& k, Store&& store, const Nei
   }
 }
 
-/// The paper's method: Wendland C2, eq. (5), symplectic Euler (sec. 2.2):
-/// (1) F^n from r^n, v^n, rho^n, p^n; (2) v^{n+1} = v^n + dt F^n;
-/// (3) D^{n+1} from r^n and v^{n+1}; (4) rho^{n+1} = rho^n + dt D^{n+1};
-/// (5) r^{n+1} = r^n + dt v^{n+1}. Both passes see r^n, so one neighbour
-/// structure serves both.
+/// The paper's method: Wendland C2, eq. (5), continuity (9) and symplectic
+/// Euler (integrators.hpp). Both passes see r^n, so the force pass records
+/// its pairs and the continuity pass replays them.
 class ImprovedScheme final : public Scheme {
  public:
   explicit ImprovedScheme(const Scene& s)
@@ -136,45 +135,62 @@ class ImprovedScheme final : public Scheme {
   }
   const char* name() const override { return "improved"; }
   const char* kernel_name() const override { return "wendland-c2"; }
-  const char* integrator_name() const override { return "symplectic-euler"; }
+  const char* integrator_name() const override { return SymplecticEuler::name; }
   double support() const override { return kernel_.support(); }
 
   void step(StepContext& ctx) override {
-    PS& ps = ctx.state.particles;
-    const double dt = ctx.dt;
     if (shepard_due(ctx)) shepard(ctx, kernel_);
-    // (1)-(2); the force pass records its pairs for the continuity pass.
-    ForceStore force(ctx);
-    const bool use_list = !ctx.reference_loop;
-    if (use_list) {
-      list_.prepare(ps.owned());
-      pair_loop_recording<D>(ctx.cells, field_view(ps), kernel_, momentum_, force, ctx.threading, list_);
-    } else {
-      run_pass(ctx, kernel_, momentum_, force);
-    }
-    auto vx = ps.v(0), vy = ps.v(1), ax = ps.acc(0), ay = ps.acc(1);
-    for_owned(ctx, [&](std::size_t i) {
-      vx[i] += dt * ax[i];
-      vy[i] += dt * ay[i];
-    });
-    static constexpr std::array<int, 2> vcols{PS::kV, PS::kV + 1};
-    ctx.domain.refresh_halo(ps, vcols);
-    // (3)-(4)
-    auto rho = ps.rho(), drho = ps.drho();
-    continuity_pass(
-        ctx, kernel_, [&](std::size_t a, const Accumulator<D>& acc) { drho[a] = acc.drho; },
-        use_list ? &list_ : nullptr);
-    for_owned(ctx, [&](std::size_t i) { rho[i] += dt * drho[i]; });
-    equation_of_state(ctx);
-    // (5)
-    auto x = ps.x(0), y = ps.x(1);
-    for_owned(ctx, [&](std::size_t i) {
-      x[i] += dt * vx[i];
-      y[i] += dt * vy[i];
-    });
+    System sys{*this, ctx};
+    SymplecticEuler::step(sys, ctx.dt);
   }
 
  private:
+  /// The steps symplectic Euler composes, on this scheme's passes.
+  struct System {
+    ImprovedScheme& scheme;
+    StepContext& ctx;
+    PS& ps = ctx.state.particles;
+    bool use_list = !ctx.reference_loop;
+    /// The force pass records its pairs for the continuity pass.
+    void forces() {
+      ForceStore force(ctx);
+      if (use_list) {
+        scheme.list_.prepare(ps.owned());
+        pair_loop_recording<D>(ctx.cells, field_view(ps), scheme.kernel_, scheme.momentum_, force, ctx.threading,
+                               scheme.list_);
+      } else {
+        run_pass(ctx, scheme.kernel_, scheme.momentum_, force);
+      }
+    }
+    void kick(double dt) {
+      auto vx = ps.v(0), vy = ps.v(1), ax = ps.acc(0), ay = ps.acc(1);
+      for_owned(ctx, [&](std::size_t i) {
+        vx[i] += dt * ax[i];
+        vy[i] += dt * ay[i];
+      });
+      static constexpr std::array<int, 2> vcols{PS::kV, PS::kV + 1};
+      ctx.domain.refresh_halo(ps, vcols);
+    }
+    void continuity() {
+      auto drho = ps.drho();
+      continuity_pass(
+          ctx, scheme.kernel_, [&](std::size_t a, const Accumulator<D>& acc) { drho[a] = acc.drho; },
+          use_list ? &scheme.list_ : nullptr);
+    }
+    void compress(double dt) {
+      auto rho = ps.rho(), drho = ps.drho();
+      for_owned(ctx, [&](std::size_t i) { rho[i] += dt * drho[i]; });
+      equation_of_state(ctx);
+    }
+    void drift(double dt) {
+      auto x = ps.x(0), y = ps.x(1), vx = ps.v(0), vy = ps.v(1);
+      for_owned(ctx, [&](std::size_t i) {
+        x[i] += dt * vx[i];
+        y[i] += dt * vy[i];
+      });
+    }
+  };
+
   WendlandC2<D> kernel_;
   TermList<D, PressureEnergyConsistent<D>, ArtificialViscosity<D>> momentum_;
   // Pairs of the force pass; 28 slots per particle hold the ~20 neighbours of
@@ -182,12 +198,8 @@ class ImprovedScheme final : public Scheme {
   NeighbourList<D> list_;
 };
 
-/// The baseline: cubic spline, eq. (7) with Cleary's viscosity (8), and a
-/// leap-frog in the SPHysics style with one fused neighbour pass per step:
-/// F^n, D^n from r^n and the synchronised estimates v^n, rho^n; then
-/// v^{n+1/2} = v^{n-1/2} + dt F^n (v^0 + dt/2 F^0 at the first step), likewise
-/// rho; r^{n+1} = r^n + dt v^{n+1/2}; v^{n+1} = v^{n+1/2} + dt/2 F^n and
-/// rho^{n+1} = rho^{n+1/2} + dt/2 D^n are the estimates the next pass uses.
+/// The baseline: cubic spline, eq. (7) with Cleary's viscosity (8) and
+/// continuity (9) in one fused pass, and the leap-frog (integrators.hpp).
 /// Shepard smoothing resets rho^{n-1/2} to the smoothed rho^n.
 class ConventionalScheme final : public Scheme {
  public:
@@ -199,56 +211,82 @@ class ConventionalScheme final : public Scheme {
                    Continuity<D>{}}} {}
   const char* name() const override { return "conventional"; }
   const char* kernel_name() const override { return "cubic-spline"; }
-  const char* integrator_name() const override { return "leap-frog"; }
+  const char* integrator_name() const override { return LeapFrog::name; }
   double support() const override { return kernel_.support(); }
 
   void step(StepContext& ctx) override {
     PS& ps = ctx.state.particles;
-    const double dt = ctx.dt;
-    auto rho = ps.rho(), rhoh = ps.rho_half(), drho = ps.drho();
     if (shepard_due(ctx)) {
       shepard(ctx, kernel_);
+      auto rho = ps.rho(), rhoh = ps.rho_half();
       for_owned(ctx, [&](std::size_t i) { rhoh[i] = rho[i]; });
     }
-    ForceStore force(ctx);
-    const auto& sp = ctx.scene.scheme;
-    auto store = [&](std::size_t a, const Accumulator<D>& acc) {
-      force(a, acc);
-      drho[a] = acc.drho;
-    };
-    if (sp.density_diffusion == DiffusionKind::fourtakas) {
-      const DensityDiffusion<D> dd{sp.diffusion_delta, kernel_.h, ctx.scene.fluid.c0, ctx.scene.fluid.rho0,
-                                   ctx.gravity};
-      const auto& [pr, av, lv, co] = momentum_.terms;
-      run_pass(ctx, kernel_,
-               TermList<D, PressureSymmetric<D>, ArtificialViscosity<D>, LaminarViscosity<D>, Continuity<D>,
-                        DensityDiffusion<D>>{{pr, av, lv, co, dd}},
-               store);
-    } else {
-      run_pass(ctx, kernel_, momentum_, store);
-    }
-    auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), ax = ps.acc(0), ay = ps.acc(1);
-    auto x = ps.x(0), y = ps.x(1);
-    const double kick = ctx.state.step == 0 ? 0.5 * dt : dt;
-    for_owned(ctx, [&](std::size_t i) {
-      if (ctx.state.step == 0) {
-        hx[i] = vx[i];
-        hy[i] = vy[i];
-        rhoh[i] = rho[i];
-      }
-      hx[i] += kick * ax[i];
-      hy[i] += kick * ay[i];
-      rhoh[i] += kick * drho[i];
-      x[i] += dt * hx[i];
-      y[i] += dt * hy[i];
-      vx[i] = hx[i] + 0.5 * dt * ax[i];
-      vy[i] = hy[i] + 0.5 * dt * ay[i];
-      rho[i] = rhoh[i] + 0.5 * dt * drho[i];
-    });
-    equation_of_state(ctx);
+    System sys{*this, ctx};
+    LeapFrog::step(sys, ctx.dt, ctx.state.step == 0);
   }
 
  private:
+  /// The steps the leap-frog composes, on this scheme's fused pass.
+  struct System {
+    ConventionalScheme& scheme;
+    StepContext& ctx;
+    PS& ps = ctx.state.particles;
+    void rates() {
+      ForceStore force(ctx);
+      auto drho = ps.drho();
+      auto store = [&](std::size_t a, const Accumulator<D>& acc) {
+        force(a, acc);
+        drho[a] = acc.drho;
+      };
+      const auto& sp = ctx.scene.scheme;
+      if (sp.density_diffusion == DiffusionKind::fourtakas) {
+        const DensityDiffusion<D> dd{sp.diffusion_delta, scheme.kernel_.h, ctx.scene.fluid.c0, ctx.scene.fluid.rho0,
+                                     ctx.gravity};
+        const auto& [pr, av, lv, co] = scheme.momentum_.terms;
+        run_pass(ctx, scheme.kernel_,
+                 TermList<D, PressureSymmetric<D>, ArtificialViscosity<D>, LaminarViscosity<D>, Continuity<D>,
+                          DensityDiffusion<D>>{{pr, av, lv, co, dd}},
+                 store);
+      } else {
+        run_pass(ctx, scheme.kernel_, scheme.momentum_, store);
+      }
+    }
+    void start_half() {
+      auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), rho = ps.rho(), rhoh = ps.rho_half();
+      for_owned(ctx, [&](std::size_t i) {
+        hx[i] = vx[i];
+        hy[i] = vy[i];
+        rhoh[i] = rho[i];
+      });
+    }
+    void kick_half(double k) {
+      auto hx = ps.v_half(0), hy = ps.v_half(1), rhoh = ps.rho_half(), ax = ps.acc(0), ay = ps.acc(1);
+      auto drho = ps.drho();
+      for_owned(ctx, [&](std::size_t i) {
+        hx[i] += k * ax[i];
+        hy[i] += k * ay[i];
+        rhoh[i] += k * drho[i];
+      });
+    }
+    void drift_half(double dt) {
+      auto x = ps.x(0), y = ps.x(1), hx = ps.v_half(0), hy = ps.v_half(1);
+      for_owned(ctx, [&](std::size_t i) {
+        x[i] += dt * hx[i];
+        y[i] += dt * hy[i];
+      });
+    }
+    void estimate(double h) {
+      auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), ax = ps.acc(0), ay = ps.acc(1);
+      auto rho = ps.rho(), rhoh = ps.rho_half(), drho = ps.drho();
+      for_owned(ctx, [&](std::size_t i) {
+        vx[i] = hx[i] + h * ax[i];
+        vy[i] = hy[i] + h * ay[i];
+        rho[i] = rhoh[i] + h * drho[i];
+      });
+      equation_of_state(ctx);
+    }
+  };
+
   CubicSpline<D> kernel_;
   TermList<D, PressureSymmetric<D>, ArtificialViscosity<D>, LaminarViscosity<D>, Continuity<D>> momentum_;
 };

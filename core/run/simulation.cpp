@@ -47,12 +47,9 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
     const auto& w = scene_.wave;
     paddle_line_ = walls_.find(w.paddle);
     walls_.make_moving(static_cast<std::size_t>(paddle_line_));
-    paddle_x0_ = std::numeric_limits<double>::infinity();
-    for (const auto& q : walls_.lines()[static_cast<std::size_t>(paddle_line_)].points)
-      paddle_x0_ = std::min(paddle_x0_, q.x());
-    target_ = TargetWave{w.height, w.period, w.ramp_periods};
-    wave_K_ = reefsph::wave_number(target_.omega(), w.depth, scene_.fluid.g);
-    wave_A_ = piston_transfer(wave_K_, w.depth);
+    double x0 = std::numeric_limits<double>::infinity();
+    for (const auto& q : walls_.lines()[static_cast<std::size_t>(paddle_line_)].points) x0 = std::min(x0, q.x());
+    wave_maker_.emplace(w, scene_.fluid.g, scene_.particles.dp, x0);
   }
   const double cell = scheme_->support();  // one cell side per kernel support
   const Vec2 lo = box_lo_ - Vec2::Constant(cell), hi = box_hi_ + Vec2::Constant(cell);
@@ -91,17 +88,8 @@ void Simulation::refresh_positions_halo() {
 }
 
 void Simulation::drive_paddle() {
-  auto& pd = state_.paddle;
-  const auto& w = scene_.wave;
-  const double eta0 = elevation_at(eta0_position()) - state_.eta0_zero;
-  pd.eta_0 = std::isfinite(eta0) ? eta0 : 0.0;
-  pd.eta_d = target_.eta(state_.time);
-  const double drive = w.absorbing ? 2.0 * pd.eta_d - pd.eta_0 : pd.eta_d;
-  // Eq. (14), plus a weak restoring term -x/(n T) that bounds the drift the
-  // law picks up from any offset of the settled still-water level.
-  pd.v = target_.omega() / wave_A_ * drive;
-  if (w.drift_periods > 0.0) pd.v -= pd.x / (w.drift_periods * w.period);
-  walls_.move(static_cast<std::size_t>(paddle_line_), Vec2(pd.x, 0.0));
+  wave_maker_->drive(state_.paddle, elevation_at(eta0_position()) - state_.eta0_zero, state_.time);
+  walls_.move(static_cast<std::size_t>(paddle_line_), Vec2(state_.paddle.x, 0.0));
 }
 
 double Simulation::local_elevation(double x) const {
@@ -112,10 +100,6 @@ double Simulation::local_elevation(double x) const {
 double Simulation::elevation_at(double x) {
   refresh_positions_halo();
   return domain_.sum(local_elevation(x));
-}
-
-double Simulation::eta0_position() const {
-  return paddle_x0_ + state_.paddle.x + scene_.wave.eta0_offset_over_dp * scene_.particles.dp;
 }
 
 void Simulation::gauge_elevations(std::vector<double>& out) {
@@ -134,13 +118,8 @@ long Simulation::settle() {
   const auto& st = scene_.settle;
   if (!st.enabled) return 0;
   settling_ = true;
-  long steps = 0;
-  while (state_.time < st.time - 0.5 * dt_) {
-    step();
-    const double f = 1.0 / (1.0 + dt_ * st.rate);
-    relax_velocities([f](std::size_t) { return f; });
-    ++steps;
-  }
+  const double f = 1.0 / (1.0 + dt_ * st.rate);
+  const long steps = run_until(scene_.settle_steps(), [&](long, long) { relax_velocities([f](std::size_t) { return f; }); });
   settling_ = false;
   if (st.zero_gauges) {
     state_.gauge_zero.assign(scene_.gauges.points.size(), 0.0);
@@ -176,7 +155,7 @@ void Simulation::step() {
   const long every = scene_.parallel.rebalance_interval;
   if (every > 0 && state_.step > 0 && state_.step % every == 0) domain_.rebalance(state_.particles, state_.step);
   redistribute();
-  if (paddle_line_ >= 0 && !settling_) drive_paddle();
+  if (wave_maker_ && !settling_) drive_paddle();
   StepContext ctx{state_,
                   cells_,
                   walls_,
@@ -188,7 +167,7 @@ void Simulation::step() {
                   Vec2(0.0, -scene_.fluid.g)};
   scheme_->step(ctx);
   if (scene_.damping.enabled) damp();
-  if (paddle_line_ >= 0 && !settling_) state_.paddle.x += dt_ * state_.paddle.v;
+  if (wave_maker_ && !settling_) WaveMaker::advance(state_.paddle, dt_);
   halo_current_ = false;  // owned particles moved
   state_.time += dt_;
   ++state_.step;

@@ -3,7 +3,9 @@
 /// scheme; asks the Domain for halo refreshes and migration.
 #pragma once
 
+#include <algorithm>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -14,7 +16,7 @@
 #include "core/physics/scheme.hpp"
 #include "core/run/state.hpp"
 #include "core/geometry/walls.hpp"
-#include "core/waves/waves.hpp"
+#include "core/waves/wave_maker.hpp"
 
 namespace reefsph {
 
@@ -45,6 +47,20 @@ class Simulation {
 
   /// One time step; throws InstabilityError when a check fails.
   void step();
+  /// Step until the step count reaches `end_step` (Scene::steps() for the
+  /// run proper, Scene::settle_steps() for the settling phase: each length
+  /// is decided there, once), calling after_step(done, total) after each;
+  /// returns the steps taken. The settling phase and the run proper both go
+  /// through it.
+  template <class AfterStep>
+  long run_until(long end_step, AfterStep&& after_step) {
+    const long total = std::max(0L, end_step - state_.step);
+    for (long s = 0; s < total; ++s) {
+      step();
+      after_step(s + 1, total);
+    }
+    return total;
+  }
   /// The [settle] phase, when the scene has one: steps with the paddle held
   /// still and every velocity relaxed, for settle.time; then (zero_gauges)
   /// the gauges' and eta_0's readings become their zeros, and time, step and
@@ -62,17 +78,19 @@ class Simulation {
   /// Elevation at any x, m (NaN where dry). Collective.
   double elevation_at(double x);
 
-  bool has_wave_maker() const { return paddle_line_ >= 0; }
+  bool has_wave_maker() const { return wave_maker_.has_value(); }
+  /// The wave maker (eqs. 14-16); only when has_wave_maker().
+  const WaveMaker& wave_maker() const { return *wave_maker_; }
   /// Paddle position now (scene position + displacement), and where it started, m.
-  double paddle_position() const { return paddle_x0_ + state_.paddle.x; }
+  double paddle_position() const { return wave_maker_->position(state_.paddle); }
   /// Where eta_0 is read: eta0_offset_over_dp dp in front of the paddle face
   /// (also where an on_paddle gauge reads).
-  double eta0_position() const;
-  double paddle_scene_x() const { return paddle_x0_; }
+  double eta0_position() const { return wave_maker_->eta0_position(state_.paddle); }
+  double paddle_scene_x() const { return wave_maker_->scene_x(); }
   /// Linear theory of the target wave at the paddle: K (eq. 16) and A (eq. 15).
-  double wave_number() const { return wave_K_; }
-  double transfer() const { return wave_A_; }
-  const TargetWave& target() const { return target_; }
+  double wave_number() const { return wave_maker_->wave_number(); }
+  double transfer() const { return wave_maker_->transfer(); }
+  const TargetWave& target() const { return wave_maker_->target(); }
 
   const Scene& scene() const { return scene_; }
   SimState& state() { return state_; }
@@ -106,7 +124,8 @@ class Simulation {
   /// Elevation at x read from this rank's particles where it owns x's cell
   /// column, else 0.
   double local_elevation(double x) const;
-  /// Eq. (14): set the paddle velocity from eta_D and eta_0 at this step.
+  /// Eq. (14): read eta_0, let the wave maker set the paddle velocity, and
+  /// put the paddle's wall line where the paddle is.
   void drive_paddle();
   /// The [damping] zone.
   void damp();
@@ -133,10 +152,8 @@ class Simulation {
   double dt_ = 0.0;
   Vec2 box_lo_, box_hi_;
   WendlandC2<2> gauge_kernel_{1.0};
-  long paddle_line_ = -1;
-  double paddle_x0_ = 0.0;  // scene position of the paddle, m
-  TargetWave target_;
-  double wave_K_ = 0.0, wave_A_ = 0.0;
+  std::optional<WaveMaker> wave_maker_;
+  long paddle_line_ = -1;  // the wall line the wave maker moves
   long lost_since_check_ = 0;
   bool settling_ = false;
   bool halo_current_ = false;

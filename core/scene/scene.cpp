@@ -366,6 +366,8 @@ double Scene::dt() const {
 
 long Scene::steps() const { return static_cast<long>(std::ceil(time.end / dt() - 1e-9)); }
 
+long Scene::settle_steps() const { return settle.enabled ? std::lround(settle.time / dt()) : 0L; }
+
 Scene read_scene(Config& cfg) {
   Section root = cfg.root();
   Scene sc;

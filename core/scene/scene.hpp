@@ -271,7 +271,11 @@ struct Scene {
   double layer_width() const { return walls.layer_width_over_dp * particles.dp; }
   /// Eq. (11).
   double dt() const;
+  /// Steps of the run proper: the fewest that cover time.end.
   long steps() const;
+  /// Steps of the [settle] phase: the nearest whole number to settle.time /
+  /// dt (it ends before t = 0 and needs no exact end); 0 without [settle].
+  long settle_steps() const;
 };
 
 /// Read and validate every module; unknown keys are errors.
