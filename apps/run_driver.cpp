@@ -136,21 +136,24 @@ class WaveRecorder {
                      {"depth", w.depth},
                      {"wave_number", sim.wave_number()},
                      {"piston_transfer_A", sim.transfer()}};
-      timing = WaveTiming{sim.target().omega(), sim.wave_number(), w.depth, w.ramp_periods * w.period,
-                          sim.paddle_scene_x()};
+      timing =
+          WaveTiming{sim.target().omega(), sim.wave_number(), w.depth, w.ramp_periods * w.period, sim.paddle_scene_x()};
     }
     const WaveAnalysis a = analyse_waves(times_, records_, sc_.gauges.points, timing, sc_.gauges.reflection_pair);
     if (a.reference_gauge) j["reference_gauge"] = *a.reference_gauge;
     auto gauges = nlohmann::ordered_json::object();
     for (const auto& g : a.gauges) {
-      nlohmann::ordered_json o = {
-          {"x", g.x}, {"analysed_from", g.analysed_from}, {"crossing_band", g.crossing_band}, {"waves", g.waves.size()}};
+      nlohmann::ordered_json o = {{"x", g.x},
+                                  {"analysed_from", g.analysed_from},
+                                  {"crossing_band", g.crossing_band},
+                                  {"waves", g.waves.size()}};
       if (g.mean_height) {
         o["mean_height"] = *g.mean_height;
         o["mean_period"] = *g.mean_period;
       }
       auto heights = nlohmann::ordered_json::array();
-      for (const auto& wv : g.waves) heights.push_back({{"start", wv.start}, {"height", wv.height}, {"period", wv.period}});
+      for (const auto& wv : g.waves)
+        heights.push_back({{"start", wv.start}, {"height", wv.height}, {"period", wv.period}});
       o["zero_upcrossing"] = heights;
       if (g.ratio_to_reference) o["ratio_to_W2"] = *g.ratio_to_reference;
       gauges[g.name] = o;

@@ -12,7 +12,7 @@ namespace reefsph {
 
 class H5Handle {
  public:
-  using Id = std::int64_t;              // hid_t
+  using Id = std::int64_t;               // hid_t
   using Closer = int (*)(std::int64_t);  // H5Fclose, H5Dclose, ... (herr_t f(hid_t))
 
   H5Handle() = default;

@@ -25,8 +25,7 @@ void HaloPlan::reorder(std::span<const std::uint32_t> perm) {
   for (auto& p : import_pos_) p = inverse_[p];
 }
 
-void HaloPlan::gather(const ParticleSet<2>& ps, std::span<const int> fields, int side,
-                      std::vector<double>& buf) const {
+void HaloPlan::gather(const ParticleSet<2>& ps, std::span<const int> fields, int side, std::vector<double>& buf) const {
   const std::size_t nf = fields.size();
   const auto& ex = export_[side];
   buf.resize(ex.size() * nf);

@@ -28,8 +28,8 @@
 #include <vector>
 
 #include "core/run/domain.hpp"
-#include "parallel/halo_plan.hpp"
 #include "core/scene/scene.hpp"
+#include "parallel/halo_plan.hpp"
 
 namespace reefsph {
 

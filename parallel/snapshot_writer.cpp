@@ -7,7 +7,6 @@
 #include <fstream>
 #include <stdexcept>
 
-
 namespace reefsph {
 
 namespace {
@@ -37,14 +36,12 @@ void SnapshotWriter::write_dataset(std::int64_t where, const char* name, std::in
   hsize_t start[2] = {offset_, 0}, count[2] = {n, cols};
   const H5Handle mem_space = hold(H5Screate_simple(rank, count, nullptr), H5Sclose, "H5Screate_simple");
   if (n > 0) {
-    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr),
-          "H5Sselect_hyperslab");
+    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), "H5Sselect_hyperslab");
   } else {
     H5Sselect_none(file_space.get());
     H5Sselect_none(mem_space.get());
   }
-  if (total_ > 0)
-    check(H5Dwrite(ds.get(), type, mem_space.get(), file_space.get(), transfer_.get(), data), "H5Dwrite");
+  if (total_ > 0) check(H5Dwrite(ds.get(), type, mem_space.get(), file_space.get(), transfer_.get(), data), "H5Dwrite");
 }
 
 SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm)
@@ -57,8 +54,8 @@ SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm)
     check(H5Pset_dxpl_mpio(transfer_.get(), H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
   }
   const auto path = (dir_ / "snapshots.h5").string();
-  H5Handle file = hold(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access_.get()), H5Fclose,
-                       "creating " + path);
+  H5Handle file =
+      hold(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access_.get()), H5Fclose, "creating " + path);
   hold(H5Gcreate2(file.get(), "/snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "creating /snapshots");
   check(file.close(), "H5Fclose");
 }

@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/scene/scene.hpp"
 #include "core/run/simulation.hpp"
+#include "core/scene/scene.hpp"
 
 namespace reefsph::testing {
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <toml++/toml.h>
 
 using namespace std::string_literals;
 
@@ -127,4 +128,22 @@ TEST(Cli, DetectedInstabilityExitsThreeAndKeepsResults) {
   const std::string run_json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
   EXPECT_NE(run_json.find("\"status\": \"unstable\""), std::string::npos) << run_json;
   EXPECT_TRUE(std::filesystem::exists(dir / "snapshots.xdmf"));
+}
+
+TEST(Cli, CheckPrintsTheResolvedSceneAsToml) {
+  // `reefsph check` output is TOML a script can read back: every section's
+  // resolved keys, the wall lines and gauges as arrays of tables, and the
+  // derived values, here those of the reef tank with an override.
+  const Result r = run("check reef-tank --set particles.dp=0.02 --set scheme.name=conventional");
+  ASSERT_EQ(r.code, 0) << r.output;
+  toml::table t;
+  ASSERT_NO_THROW(t = toml::parse(r.output)) << r.output;
+  EXPECT_EQ(t["particles"]["dp"].value<double>(), 0.02);
+  EXPECT_EQ(t["scheme"]["name"].value<std::string>(), "conventional");
+  EXPECT_EQ(t["scheme"]["shepard_interval"].value<long>(), 0);  // the conventional scheme's default
+  EXPECT_EQ(t["derived"]["kernel"].value<std::string>(), "cubic-spline");
+  EXPECT_EQ(t["derived"]["kernel_support"].value<double>(), 2.0 * (1.5 * 0.02));
+  ASSERT_TRUE(t["walls"]["line"].is_array_of_tables());
+  ASSERT_TRUE(t["gauges"]["point"].is_array_of_tables());
+  EXPECT_EQ(t["gauges"]["point"][3]["name"].value<std::string>(), "W4");
 }

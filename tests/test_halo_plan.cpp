@@ -67,7 +67,8 @@ TEST(HaloPlan, ExportsFillTheNeighboursSlotsAndFollowTheSort) {
            a.rho()[i] == b.rho()[j];
   };
   for (int q = 0; q < k; ++q)
-    EXPECT_TRUE(same_particle(upper, n + static_cast<std::size_t>(q), lower, send.export_indices(1)[static_cast<std::size_t>(q)]));
+    EXPECT_TRUE(same_particle(upper, n + static_cast<std::size_t>(q), lower,
+                              send.export_indices(1)[static_cast<std::size_t>(q)]));
 
   // Both sets are sorted anew (a permutation each) and the plans follow.
   const auto pl = block_permutation(lower.owned(), lower.size(), rng);

@@ -7,8 +7,8 @@
 #include <random>
 
 #include "core/particles/cell_list.hpp"
-#include "core/physics/kernels.hpp"
 #include "core/particles/neighbour_list.hpp"
+#include "core/physics/kernels.hpp"
 #include "core/physics/pair_loop.hpp"
 
 using namespace reefsph;

@@ -9,9 +9,9 @@
 /// the equation of state (10) inverted.
 #pragma once
 
+#include "core/geometry/walls.hpp"
 #include "core/particles/particles.hpp"
 #include "core/scene/scene.hpp"
-#include "core/geometry/walls.hpp"
 
 namespace reefsph {
 

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "core/particles/cell_list.hpp"
 #include "core/geometry/vec.hpp"
+#include "core/particles/cell_list.hpp"
 
 namespace reefsph {
 

@@ -18,8 +18,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/particles/particles.hpp"
 #include "core/geometry/vec.hpp"
+#include "core/particles/particles.hpp"
 
 namespace reefsph {
 

@@ -20,11 +20,11 @@ struct SymplecticEuler {
   static constexpr const char* name = "symplectic-euler";
   template <class System>
   static void step(System& s, double dt) {
-    s.forces();         // (1)
-    s.kick(dt);         // (2)
-    s.continuity();     // (3)
-    s.compress(dt);     // (4), then the equation of state
-    s.drift(dt);        // (5)
+    s.forces();      // (1)
+    s.kick(dt);      // (2)
+    s.continuity();  // (3)
+    s.compress(dt);  // (4), then the equation of state
+    s.drift(dt);     // (5)
   }
 };
 

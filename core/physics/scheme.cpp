@@ -7,9 +7,9 @@
 #include <array>
 #include <cmath>
 
+#include "core/particles/neighbour_list.hpp"
 #include "core/physics/integrators.hpp"
 #include "core/physics/kernels.hpp"
-#include "core/particles/neighbour_list.hpp"
 #include "core/physics/pair_terms.hpp"
 
 namespace reefsph {

@@ -13,12 +13,12 @@
 
 #include <memory>
 
-#include "core/particles/cell_list.hpp"
-#include "core/run/domain.hpp"
-#include "core/physics/pair_loop.hpp"
-#include "core/scene/scene.hpp"
-#include "core/run/state.hpp"
 #include "core/geometry/walls.hpp"
+#include "core/particles/cell_list.hpp"
+#include "core/physics/pair_loop.hpp"
+#include "core/run/domain.hpp"
+#include "core/run/state.hpp"
+#include "core/scene/scene.hpp"
 
 namespace reefsph {
 

@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include "core/waves/gauges.hpp"
 #include "core/geometry/lattice.hpp"
+#include "core/waves/gauges.hpp"
 
 namespace reefsph {
 
@@ -119,7 +119,8 @@ long Simulation::settle() {
   if (!st.enabled) return 0;
   settling_ = true;
   const double f = 1.0 / (1.0 + dt_ * st.rate);
-  const long steps = run_until(scene_.settle_steps(), [&](long, long) { relax_velocities([f](std::size_t) { return f; }); });
+  const long steps =
+      run_until(scene_.settle_steps(), [&](long, long) { relax_velocities([f](std::size_t) { return f; }); });
   settling_ = false;
   if (st.zero_gauges) {
     state_.gauge_zero.assign(scene_.gauges.points.size(), 0.0);

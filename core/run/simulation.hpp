@@ -9,13 +9,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/particles/cell_list.hpp"
-#include "core/run/domain.hpp"
-#include "core/physics/kernels.hpp"
-#include "core/scene/scene.hpp"
-#include "core/physics/scheme.hpp"
-#include "core/run/state.hpp"
 #include "core/geometry/walls.hpp"
+#include "core/particles/cell_list.hpp"
+#include "core/physics/kernels.hpp"
+#include "core/physics/scheme.hpp"
+#include "core/run/domain.hpp"
+#include "core/run/state.hpp"
+#include "core/scene/scene.hpp"
 #include "core/waves/wave_maker.hpp"
 
 namespace reefsph {

@@ -71,8 +71,7 @@ struct Default {
 
   Default(RequiredTag) : text("**required**") {}
   template <class U>
-    requires std::convertible_to<U, T>
-  Default(U&& v) : value(T(std::forward<U>(v))) {}
+  requires std::convertible_to<U, T> Default(U&& v) : value(T(std::forward<U>(v))) {}
   /// Computed from the keys above it in the table; nullopt = required here.
   static Default derived(std::string text, std::function<std::optional<T>(const S&)> fn) {
     Default d(required);
@@ -126,8 +125,7 @@ std::string default_text(const Default<T, S>& d) {
 }  // namespace keys_detail
 
 template <class S>
-Key<S> number(std::string name, double S::*m, Default<double, S> def, Range range, std::string unit,
-              std::string help) {
+Key<S> number(std::string name, double S::*m, Default<double, S> def, Range range, std::string unit, std::string help) {
   Key<S> k{name, "number", std::move(unit), keys_detail::default_text(def), range.text(), std::move(help), {}, {}};
   k.read = [=](Section& s, S& p) { p.*m = s.real(name, def.resolve(p, p.*m), range); };
   k.value = [m](const S& p) { return Value(p.*m); };
@@ -182,8 +180,9 @@ Key<S> choice(std::string name, E S::*m, std::type_identity_t<Default<E, S>> def
 /// A required list of [x, y] points, at least `min_points` of them.
 template <class S>
 Key<S> points(std::string name, std::vector<Vec2> S::*m, std::size_t min_points, std::string help) {
-  Key<S> k{name, "list of [x, y]", "m", "**required**", ">= " + std::to_string(min_points) + " points",
-           std::move(help), {}, {}};
+  Key<S> k{
+      name, "list of [x, y]", "m", "**required**", ">= " + std::to_string(min_points) + " points", std::move(help), {},
+      {}};
   k.read = [=](Section& s, S& p) { p.*m = s.points(name, min_points); };
   k.value = [m](const S& p) { return Value(p.*m); };
   return k;

@@ -42,8 +42,7 @@ const std::vector<Key<OutputParams>>& OutputParams::keys() {
   using P = OutputParams;
   static const std::vector<Key<P>> k{
       number<P>("snapshot_interval", &P::snapshot_interval, Default<double, P>::from_scene("`time.end` / 50"),
-                kNonNegative, "s",
-                "time between snapshots in `snapshots.h5`; 0 writes only the first and last state"),
+                kNonNegative, "s", "time between snapshots in `snapshots.h5`; 0 writes only the first and last state"),
       number<P>("diagnostics_interval", &P::diagnostics_interval, Default<double, P>::from_scene("`time.end` / 500"),
                 kNonNegative, "s", "time between rows of `diagnostics.csv`; 0 = every step"),
   };
@@ -132,13 +131,13 @@ const std::vector<Key<WaterRegion>>& WaterRegion::keys() {
       points<P>("polygon", &P::polygon, 3,
                 "region filled with particles on a square lattice, nodes at (i + 1/2) dp from the lower-left "
                 "corner of the polygon's bounding box"),
-      number<P>("surface", &P::surface, Default<double, P>::derived("highest y of the polygon",
-                                                                    [](const P& p) {
-                                                                      double top = -kInf;
-                                                                      for (const auto& q : p.polygon)
-                                                                        top = std::max(top, q.y());
-                                                                      return top;
-                                                                    }),
+      number<P>("surface", &P::surface,
+                Default<double, P>::derived("highest y of the polygon",
+                                            [](const P& p) {
+                                              double top = -kInf;
+                                              for (const auto& q : p.polygon) top = std::max(top, q.y());
+                                              return top;
+                                            }),
                 kAny, "m",
                 "still-water level for the initial pressure p = rho0 g (surface - y), rho = rho0 + p / c0^2"),
   };
@@ -190,21 +189,23 @@ const std::vector<Key<WaveParams>>& WaveParams::keys() {
       choice<P>("case", &P::wave_case, WaveCase::custom,
                 "the paper's Table 1, or a wave of the scene's own. Explicit `height`/`period` win over the "
                 "case's, which is then reported as custom:"),
-      number<P>("height", &P::height, Default<double, P>::derived("the case's; **required** for custom",
-                                                                  [](const P& p) -> std::optional<double> {
-                                                                    const auto* c = table_case(p.wave_case);
-                                                                    if (!c) return std::nullopt;
-                                                                    return c->height;
-                                                                  }),
+      number<P>("height", &P::height,
+                Default<double, P>::derived("the case's; **required** for custom",
+                                            [](const P& p) -> std::optional<double> {
+                                              const auto* c = table_case(p.wave_case);
+                                              if (!c) return std::nullopt;
+                                              return c->height;
+                                            }),
                 kNonNegative, "m",
                 "target wave height H; 0 keeps the water still with the absorbing paddle live (a still-water "
                 "check of the whole tank)"),
-      number<P>("period", &P::period, Default<double, P>::derived("the case's; **required** for custom",
-                                                                  [](const P& p) -> std::optional<double> {
-                                                                    const auto* c = table_case(p.wave_case);
-                                                                    if (!c) return std::nullopt;
-                                                                    return c->period;
-                                                                  }),
+      number<P>("period", &P::period,
+                Default<double, P>::derived("the case's; **required** for custom",
+                                            [](const P& p) -> std::optional<double> {
+                                              const auto* c = table_case(p.wave_case);
+                                              if (!c) return std::nullopt;
+                                              return c->period;
+                                            }),
                 kPositive, "s", "wave period T"),
       number<P>("depth", &P::depth, required, kPositive, "m", "still-water depth at the paddle (for K and A)"),
       text<P>("paddle", &P::paddle, required, "name of the `[[walls.line]]` to move"),
@@ -258,8 +259,8 @@ const std::vector<Key<GaugeParams>>& GaugeParams::keys() {
   static const std::vector<Key<P>> k{
       number<P>("interval", &P::interval, Default<double, P>::from_scene("`time.end` / 1000"), kPositive, "s",
                 "sampling interval of `gauges.csv` and `paddle.csv`, independent of dt"),
-      number<P>("still_level", &P::still_level, Default<double, P>::from_scene("first water region's `surface`"),
-                kAny, "m", "elevations are reported above this level"),
+      number<P>("still_level", &P::still_level, Default<double, P>::from_scene("first water region's `surface`"), kAny,
+                "m", "elevations are reported above this level"),
       number<P>("array_spacing", &P::array_spacing, 0.0, kNonNegative, "m",
                 "adds evenly spaced gauges named `x=<position>` (3 decimals) from `array_from` to `array_to`, "
                 "after the named ones: the wave height profile H(x); 0 = none"),
@@ -410,7 +411,8 @@ Scene read_scene(Config& cfg) {
     sc.wave.enabled = true;
     read_keys(wave, sc.wave, WaveParams::keys());
     // Explicit values win over the case's; the case is then reported as custom.
-    if (const auto* c = table_case(sc.wave.wave_case); c && (sc.wave.height != c->height || sc.wave.period != c->period))
+    if (const auto* c = table_case(sc.wave.wave_case);
+        c && (sc.wave.height != c->height || sc.wave.period != c->period))
       sc.wave.wave_case = WaveCase::custom;
     bool found = false;
     for (const auto& l : sc.walls.lines) found = found || l.name == sc.wave.paddle;

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "core/scene/config.hpp"
-#include "core/scene/keys.hpp"
 #include "core/geometry/vec.hpp"
 #include "core/geometry/walls.hpp"
+#include "core/scene/config.hpp"
+#include "core/scene/keys.hpp"
 
 namespace reefsph {
 
@@ -146,12 +146,12 @@ struct Choices<WaveCase> {
 struct WaveParams {
   bool enabled = false;
   WaveCase wave_case = WaveCase::custom;
-  double height = 0.0;         // target wave height H, m
-  double period = 0.0;         // T, s
-  double depth = 0.0;          // still-water depth at the paddle, m
-  std::string paddle;          // name of the [[walls.line]] that moves
-  double ramp_periods = 0.0;   // target ramped in over this many periods
-  double drift_periods = 0.0;  // paddle drift restoring time, in periods; 0 = off
+  double height = 0.0;               // target wave height H, m
+  double period = 0.0;               // T, s
+  double depth = 0.0;                // still-water depth at the paddle, m
+  std::string paddle;                // name of the [[walls.line]] that moves
+  double ramp_periods = 0.0;         // target ramped in over this many periods
+  double drift_periods = 0.0;        // paddle drift restoring time, in periods; 0 = off
   double eta0_offset_over_dp = 0.0;  // eta_0 is read this far in front of the paddle
   bool absorbing = true;             // eq. (14) with 2 eta_D - eta_0; false: eta_D alone
   static const std::vector<Key<WaveParams>>& keys();
@@ -238,8 +238,8 @@ struct Choices<BalanceBy> {
 
 /// [parallel]: the slab decomposition (used when run under mpirun).
 struct ParallelParams {
-  long rebalance_interval = 0;        // steps between load-balance checks; 0 = never
-  double rebalance_tolerance = 0.0;   // move slab boundaries when max/mean exceeds this
+  long rebalance_interval = 0;       // steps between load-balance checks; 0 = never
+  double rebalance_tolerance = 0.0;  // move slab boundaries when max/mean exceeds this
   InitialSlabs initial = InitialSlabs::balanced;
   BalanceBy balance = BalanceBy::particles;
   static const std::vector<Key<ParallelParams>>& keys();

@@ -9,8 +9,8 @@
 #include <cmath>
 
 #include "core/particles/cell_list.hpp"
-#include "core/physics/kernels.hpp"
 #include "core/particles/particles.hpp"
+#include "core/physics/kernels.hpp"
 
 namespace reefsph {
 
