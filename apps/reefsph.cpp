@@ -137,11 +137,11 @@ int main(int argc, char** argv) {
       SerialDomain domain;
       Simulation sim(sc, domain, Threading::serial);
       // Every resolved parameter as TOML, then the derived values.
-      Report r = scene_report(sc);
-      r.tables.emplace_back("derived", derived_values(sim));
+      Report derived;
+      derived.tables.emplace_back("derived", derived_values(sim));
       std::cout << "# " << sc.source << ": valid\n";
       for (const auto& w : sim.warnings()) std::cout << "# warning: " << w << "\n";
-      std::cout << toml_text(r);
+      std::cout << toml_text(scene_report(sc)) << "\n" << toml_text(derived);
       return kSuccess;
     }
     RunOptions opt;
