@@ -19,6 +19,7 @@ add_library(reefsph_core STATIC
   scene/builtin_scenes.cpp
   scene/config.cpp
   scene/keys.cpp
+  scene/report.cpp
   scene/scene.cpp
   waves/analysis.cpp
   waves/gauges.cpp
