@@ -136,8 +136,7 @@ class WaveRecorder {
                      {"depth", w.depth},
                      {"wave_number", sim.wave_number()},
                      {"piston_transfer_A", sim.transfer()}};
-      timing =
-          WaveTiming{sim.target().omega(), sim.wave_number(), w.depth, w.ramp_periods * w.period, sim.paddle_scene_x()};
+      timing = sim.wave_maker().timing();
     }
     const WaveAnalysis a = analyse_waves(times_, records_, sc_.gauges.points, timing, sc_.gauges.reflection_pair);
     if (a.reference_gauge) j["reference_gauge"] = *a.reference_gauge;

@@ -11,6 +11,7 @@
 
 #include "core/run/state.hpp"
 #include "core/scene/scene.hpp"
+#include "core/waves/analysis.hpp"
 #include "core/waves/waves.hpp"
 
 namespace reefsph {
@@ -39,6 +40,9 @@ class WaveMaker {
   /// Eq. (16): wave number K, 1/m; eq. (15): wave height over stroke A.
   double wave_number() const { return K_; }
   double transfer() const { return A_; }
+  /// What times the analysis of the gauge records: when the first
+  /// full-height wave reaches each gauge.
+  WaveTiming timing() const { return {target_.omega(), K_, wave_.depth, wave_.ramp_periods * wave_.period, x0_}; }
 
  private:
   WaveParams wave_;
