@@ -24,7 +24,7 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
   state_.particles = fill_water(scene_, walls_, &warnings_);
   if (state_.particles.size() == 0)
     throw InputError(scene_.source + ": water: the [[water]] regions hold no lattice point at dp = " +
-                     std::to_string(scene_.particles.dp) + " m");
+                     toml_text(Value(scene_.particles.dp)) + " m");
   // Domain box: explicit, or everything the scene draws plus a margin.
   if (scene_.domain.explicit_box()) {
     box_lo_ = *scene_.domain.min;
@@ -55,8 +55,8 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
   const Vec2 lo = box_lo_ - Vec2::Constant(cell), hi = box_hi_ + Vec2::Constant(cell);
   const auto grid = Grid<2>::cover(lo, hi, cell);
   if (grid.n[0] < domain_.ranks())
-    throw InputError(scene_.source + ": particles.dp = " + std::to_string(scene_.particles.dp) + ": the domain is " +
-                     std::to_string(grid.n[0]) + " cell columns (2h = " + std::to_string(cell) +
+    throw InputError(scene_.source + ": particles.dp = " + toml_text(Value(scene_.particles.dp)) + ": the domain is " +
+                     std::to_string(grid.n[0]) + " cell columns (one kernel support, " + toml_text(Value(cell)) +
                      " m) wide, too few for " + std::to_string(domain_.ranks()) +
                      " MPI ranks (each needs one); use fewer ranks");
   const std::size_t global_n = state_.particles.size();
