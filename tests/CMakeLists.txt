@@ -17,10 +17,16 @@ target_compile_definitions(reefsph_testing INTERFACE
 #                 leaves them out, `-L physics` includes them)
 #   mpi           runs under mpirun and their bitwise comparison
 # One label per program: gtest_discover_tests cannot pass a list of labels.
+# The physics runs thread over every core (two on the project's machines):
+# they claim two processors, so that `ctest -j N` does not oversubscribe.
 function(reefsph_test name label)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE reefsph_testing)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${label})
+  set(processors 1)
+  if(label MATCHES "^physics")
+    set(processors 2)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${label} PROCESSORS ${processors})
 endfunction()
 
 reefsph_test(test_kernels unit)
@@ -49,7 +55,8 @@ foreach(scheme improved conventional)
   add_test(NAME flat_flume_${scheme}
            COMMAND reefsph run "${CMAKE_CURRENT_SOURCE_DIR}/scenes/flat-flume.toml"
                    --set scheme.name=${scheme} --out "${FLUME_RUNS}/${scheme}" --quiet)
-  set_tests_properties(flat_flume_${scheme} PROPERTIES FIXTURES_SETUP flat_flume TIMEOUT 900 LABELS physics-slow)
+  set_tests_properties(flat_flume_${scheme} PROPERTIES FIXTURES_SETUP flat_flume TIMEOUT 900 LABELS physics-slow
+                                                     PROCESSORS 2)
 endforeach()
 add_executable(test_flat_flume test_flat_flume.cpp)
 target_link_libraries(test_flat_flume PRIVATE reefsph_testing nlohmann_json::nlohmann_json)
