@@ -1,6 +1,7 @@
 /// \file scene.hpp
-/// Scene parameters: one struct per module, each read from its own TOML
-/// section with its required and defaulted keys (docs/scenes.md).
+/// Scene parameters: one struct per section of the scene file. Each struct's
+/// keys() table (scene.cpp) declares its keys once (keys.hpp), and that
+/// table reads, validates, reports and documents them (docs/scenes.md).
 #pragma once
 
 #include <array>
