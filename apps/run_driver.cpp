@@ -134,8 +134,8 @@ class WaveRecorder {
                      {"height", w.height},
                      {"period", w.period},
                      {"depth", w.depth},
-                     {"wave_number", sim.wave_number()},
-                     {"piston_transfer_A", sim.transfer()}};
+                     {"wave_number", sim.wave_maker().wave_number()},
+                     {"piston_transfer_A", sim.wave_maker().transfer()}};
       timing = sim.wave_maker().timing();
     }
     const WaveAnalysis a = analyse_waves(times_, records_, sc_.gauges.points, timing, sc_.gauges.reflection_pair);

@@ -54,12 +54,13 @@ Report derived_values(Simulation& sim) {
   add("kernel", std::string(sim.scheme().kernel_name()));
   add("integrator", std::string(sim.scheme().integrator_name()));
   if (sim.has_wave_maker()) {
-    const double K = sim.wave_number();
+    const WaveMaker& wm = sim.wave_maker();
+    const double K = wm.wave_number();
     add("wave_number", K);
     add("wavelength", 2.0 * std::numbers::pi / K);
     add("kh", K * s.wave.depth);
-    add("piston_transfer_A", sim.transfer());
-    add("paddle_stroke", s.wave.height / sim.transfer());
+    add("piston_transfer_A", wm.transfer());
+    add("paddle_stroke", s.wave.height / wm.transfer());
     add("wave_height_over_dp", s.wave.height / s.particles.dp);
   }
   return r;

@@ -81,16 +81,11 @@ class Simulation {
   bool has_wave_maker() const { return wave_maker_.has_value(); }
   /// The wave maker (eqs. 14-16); only when has_wave_maker().
   const WaveMaker& wave_maker() const { return *wave_maker_; }
-  /// Paddle position now (scene position + displacement), and where it started, m.
+  /// Paddle position now (scene position + displacement), m.
   double paddle_position() const { return wave_maker_->position(state_.paddle); }
   /// Where eta_0 is read: eta0_offset_over_dp dp in front of the paddle face
   /// (also where an on_paddle gauge reads).
   double eta0_position() const { return wave_maker_->eta0_position(state_.paddle); }
-  double paddle_scene_x() const { return wave_maker_->scene_x(); }
-  /// Linear theory of the target wave at the paddle: K (eq. 16) and A (eq. 15).
-  double wave_number() const { return wave_maker_->wave_number(); }
-  double transfer() const { return wave_maker_->transfer(); }
-  const TargetWave& target() const { return wave_maker_->target(); }
 
   const Scene& scene() const { return scene_; }
   SimState& state() { return state_; }

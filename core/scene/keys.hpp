@@ -94,22 +94,23 @@ struct Default {
   }
 };
 
-/// One key of section struct S.
-template <class S>
-struct Key {
+/// What the reference says of a key: its row in docs/scenes.md.
+struct KeyDoc {
   std::string name;
   std::string type;          // number, integer, bool, string, [x, y], ...
   std::string unit;          // SI unit; empty when dimensionless
   std::string default_text;  // as the reference shows it
   std::string allowed;       // range or choices; empty when any value is allowed
   std::string help;
-  std::function<void(Section&, S&)> read;
-  std::function<Value(const S&)> value;
 };
 
-/// The reference row of a key, free of the section type.
-struct KeyDoc {
-  std::string name, type, unit, default_text, allowed, help;
+/// One key of section struct S: its reference row, and how to read it into
+/// S and report its value from S.
+template <class S>
+struct Key {
+  KeyDoc doc;
+  std::function<void(Section&, S&)> read;
+  std::function<Value(const S&)> value;
 };
 
 namespace keys_detail {
@@ -126,7 +127,7 @@ std::string default_text(const Default<T, S>& d) {
 
 template <class S>
 Key<S> number(std::string name, double S::*m, Default<double, S> def, Range range, std::string unit, std::string help) {
-  Key<S> k{name, "number", std::move(unit), keys_detail::default_text(def), range.text(), std::move(help), {}, {}};
+  Key<S> k{{name, "number", std::move(unit), keys_detail::default_text(def), range.text(), std::move(help)}, {}, {}};
   k.read = [=](Section& s, S& p) { p.*m = s.real(name, def.resolve(p, p.*m), range); };
   k.value = [m](const S& p) { return Value(p.*m); };
   return k;
@@ -134,7 +135,7 @@ Key<S> number(std::string name, double S::*m, Default<double, S> def, Range rang
 
 template <class S>
 Key<S> integer(std::string name, long S::*m, Default<long, S> def, Range range, std::string help) {
-  Key<S> k{name, "integer", "", keys_detail::default_text(def), range.text(), std::move(help), {}, {}};
+  Key<S> k{{name, "integer", "", keys_detail::default_text(def), range.text(), std::move(help)}, {}, {}};
   k.read = [=](Section& s, S& p) { p.*m = s.integer(name, def.resolve(p, p.*m), range); };
   k.value = [m](const S& p) { return Value(p.*m); };
   return k;
@@ -142,7 +143,7 @@ Key<S> integer(std::string name, long S::*m, Default<long, S> def, Range range, 
 
 template <class S>
 Key<S> flag(std::string name, bool S::*m, Default<bool, S> def, std::string help) {
-  Key<S> k{name, "bool", "", keys_detail::default_text(def), "", std::move(help), {}, {}};
+  Key<S> k{{name, "bool", "", keys_detail::default_text(def), "", std::move(help)}, {}, {}};
   k.read = [=](Section& s, S& p) { p.*m = s.boolean(name, def.resolve(p, p.*m)); };
   k.value = [m](const S& p) { return Value(p.*m); };
   return k;
@@ -150,7 +151,7 @@ Key<S> flag(std::string name, bool S::*m, Default<bool, S> def, std::string help
 
 template <class S>
 Key<S> text(std::string name, std::string S::*m, Default<std::string, S> def, std::string help) {
-  Key<S> k{name, "string", "", keys_detail::default_text(def), "", std::move(help), {}, {}};
+  Key<S> k{{name, "string", "", keys_detail::default_text(def), "", std::move(help)}, {}, {}};
   k.read = [=](Section& s, S& p) { p.*m = s.text(name, def.resolve(p, p.*m), {}); };
   k.value = [m](const S& p) { return Value(p.*m); };
   return k;
@@ -166,7 +167,7 @@ Key<S> choice(std::string name, E S::*m, std::type_identity_t<Default<E, S>> def
     allowed += std::string(allowed.empty() ? "" : ", ") + "`\"" + c.name + "\"`";
     help += std::string(" `\"") + c.name + "\"`: " + c.help;
   }
-  Key<S> k{name, "string", "", keys_detail::default_text(def), "one of " + allowed, std::move(help), {}, {}};
+  Key<S> k{{name, "string", "", keys_detail::default_text(def), "one of " + allowed, std::move(help)}, {}, {}};
   k.read = [=](Section& s, S& p) {
     const auto d = def.resolve(p, p.*m);
     const std::string v = s.text(name, d ? std::optional<std::string>(name_of(*d)) : std::nullopt, names);
@@ -181,7 +182,8 @@ Key<S> choice(std::string name, E S::*m, std::type_identity_t<Default<E, S>> def
 template <class S>
 Key<S> points(std::string name, std::vector<Vec2> S::*m, std::size_t min_points, std::string help) {
   Key<S> k{
-      name, "list of [x, y]", "m", "**required**", ">= " + std::to_string(min_points) + " points", std::move(help), {},
+      {name, "list of [x, y]", "m", "**required**", ">= " + std::to_string(min_points) + " points", std::move(help)},
+      {},
       {}};
   k.read = [=](Section& s, S& p) { p.*m = s.points(name, min_points); };
   k.value = [m](const S& p) { return Value(p.*m); };
@@ -191,7 +193,7 @@ Key<S> points(std::string name, std::vector<Vec2> S::*m, std::size_t min_points,
 /// An optional [x, y] point.
 template <class S>
 Key<S> point(std::string name, std::optional<Vec2> S::*m, std::string default_text, std::string help) {
-  Key<S> k{name, "[x, y]", "m", std::move(default_text), "", std::move(help), {}, {}};
+  Key<S> k{{name, "[x, y]", "m", std::move(default_text), "", std::move(help)}, {}, {}};
   k.read = [=](Section& s, S& p) { p.*m = s.point(name); };
   k.value = [m](const S& p) { return (p.*m) ? Value(*(p.*m)) : Value(); };
   return k;
@@ -200,7 +202,7 @@ Key<S> point(std::string name, std::optional<Vec2> S::*m, std::string default_te
 /// An optional list of strings.
 template <class S>
 Key<S> strings(std::string name, std::vector<std::string> S::*m, std::string default_text, std::string help) {
-  Key<S> k{name, "list of strings", "", std::move(default_text), "", std::move(help), {}, {}};
+  Key<S> k{{name, "list of strings", "", std::move(default_text), "", std::move(help)}, {}, {}};
   k.read = [=](Section& s, S& p) { p.*m = s.strings(name); };
   k.value = [m](const S& p) { return Value(p.*m); };
   return k;
@@ -218,7 +220,7 @@ std::vector<std::pair<std::string, Value>> report_keys(const S& p, const std::ve
   std::vector<std::pair<std::string, Value>> out;
   for (const auto& k : keys) {
     Value v = k.value(p);
-    if (!std::holds_alternative<std::monostate>(v)) out.emplace_back(k.name, std::move(v));
+    if (!std::holds_alternative<std::monostate>(v)) out.emplace_back(k.doc.name, std::move(v));
   }
   return out;
 }
@@ -226,7 +228,7 @@ std::vector<std::pair<std::string, Value>> report_keys(const S& p, const std::ve
 template <class S>
 std::vector<KeyDoc> key_docs(const std::vector<Key<S>>& keys) {
   std::vector<KeyDoc> out;
-  for (const auto& k : keys) out.push_back({k.name, k.type, k.unit, k.default_text, k.allowed, k.help});
+  for (const auto& k : keys) out.push_back(k.doc);
   return out;
 }
 
