@@ -287,6 +287,63 @@ TEST(WallGhosts, HydrostaticColumnInATankIsInEquilibrium) {
   }
 }
 
+// The step's later passes replay the images the first one recorded: their
+// sums must be bitwise those of a new scan (same images, order and blocks),
+// here with velocities changed between the passes as the kick changes them,
+// also when the slots overflow (then every pass scans) and after they grow.
+TEST(WallGhosts, ReplayedImagesGiveTheScansSumsBitwise) {
+  Tank t(true);
+  const WendlandC2<2> k(kH);
+  const TermList<2, PressureEnergyConsistent<2>, ArtificialViscosity<2>> force{
+      {PressureEnergyConsistent<2>{}, ArtificialViscosity<2>{0.1, kH, 0.01 * kH * kH}}};
+  const TermList<2, Continuity<2>> continuity{};
+  WallImages images(2);  // too few slots for the corner: the first step overflows
+  for (int step = 0; step < 2; ++step) {
+    for (std::size_t a = 0; a < t.ps.size(); ++a) {
+      t.ps.v(0)[a] = 0.01 * std::sin(3.0 * static_cast<double>(a + step));
+      t.ps.v(1)[a] = 0.01 * std::cos(5.0 * static_cast<double>(a));
+    }
+    const auto f = field_view(t.ps);
+    images.begin_step(t.walls, t.cells, f, t.ps.size(), t.ps.size(), Threading::serial);
+    int with_images = 0, replayed = 0;
+    for (std::size_t a = 0; a < t.ps.size(); ++a) {
+      const int s = images.slot(a);
+      const Vec2 x(t.ps.x(0)[a], t.ps.x(1)[a]);
+      ASSERT_EQ(s >= 0, t.walls.mirrors(x, t.cells.rank_of_point(x)).count > 0) << "particle " << a;
+      if (s < 0) continue;
+      ++with_images;
+      detail::ImageRecord rec{};
+      detail::ImageRecord* r = images.record(s, rec);
+      ASSERT_NE(r, nullptr);
+      ghost_sums(t.cells, f, k, force, a, images.mirrors(s), t.fluid, r);
+      images.recorded(s, rec);
+    }
+    for (std::size_t a = 0; a < t.ps.size(); ++a) t.ps.v(0)[a] += 0.003;  // the kick
+    for (std::size_t a = 0; a < t.ps.size(); ++a) {
+      const int s = images.slot(a);
+      if (s < 0) continue;
+      const Accumulator<2> scan = ghost_sums(t.cells, f, k, continuity, a, images.mirrors(s), t.fluid);
+      int count = 0;
+      const std::uint32_t* e = images.replay(s, count);
+      if (!e) continue;  // overflowed: this step scans
+      ++replayed;
+      const Accumulator<2> rep = ghost_sums_replay(f, k, continuity, a, images.mirrors(s), t.fluid, e, count);
+      ASSERT_EQ(rep.drho, scan.drho) << "particle " << a << ", step " << step;
+      const Accumulator<2> fs = ghost_sums(t.cells, f, k, force, a, images.mirrors(s), t.fluid);
+      const Accumulator<2> fr = ghost_sums_replay(f, k, force, a, images.mirrors(s), t.fluid, e, count);
+      ASSERT_EQ(fr.a[0], fs.a[0]) << "particle " << a;
+      ASSERT_EQ(fr.a[1], fs.a[1]) << "particle " << a;
+    }
+    EXPECT_GT(with_images, 100);
+    if (step == 0) {
+      EXPECT_LT(replayed, with_images) << "two slots should overflow somewhere";
+    } else {
+      EXPECT_EQ(replayed, with_images) << "the slots should have grown";
+    }
+  }
+  EXPECT_GT(images.slots(), 2);
+}
+
 namespace {
 // Every particle's corrected-gradient matrix: the identity, or the blended
 // matrix of its sums.

@@ -106,10 +106,23 @@ Accumulator<D> with_ghosts(const StepContext& ctx, const Kernel& k, const Terms&
                            const Accumulator<D>& acc) {
   if (ctx.scene.walls.model != WallModel::ghosts || ctx.walls.empty()) return acc;
   const PS& ps = ctx.state.particles;
+  const GhostFluid fl{ctx.scene.fluid.rho0, ctx.scene.fluid.c0, ctx.gravity};
+  if (WallImages* images = ctx.images) {
+    // This step's images: the first pass that asks records them, the others replay.
+    const int s = images->slot(a);
+    if (s < 0) return acc;
+    int count = 0;
+    if (const std::uint32_t* e = images->replay(s, count))
+      return plus(acc, ghost_sums_replay(field_view(ps), k, terms, a, images->mirrors(s), fl, e, count));
+    detail::ImageRecord rec{};
+    detail::ImageRecord* r = images->record(s, rec);
+    const Accumulator<D> sums = ghost_sums(ctx.cells, field_view(ps), k, terms, a, images->mirrors(s), fl, r);
+    if (r) images->recorded(s, rec);
+    return plus(acc, sums);
+  }
   const Vec2 xa(ps.x(0)[a], ps.x(1)[a]);
   const Walls::Mirrors mir = ctx.walls.mirrors(xa, ctx.cells.rank_of_point(xa));
   if (mir.count == 0) return acc;
-  const GhostFluid fl{ctx.scene.fluid.rho0, ctx.scene.fluid.c0, ctx.gravity};
   return plus(acc, ghost_sums(ctx.cells, field_view(ps), k, terms, a, mir, fl));
 }
 
@@ -240,8 +253,15 @@ class ImprovedScheme final : public Scheme {
 
   void step(StepContext& ctx) override {
     if (shepard_due(ctx)) shepard(ctx, kernel_);
+    // Every pass of the step sees r^n: the wall images are found once.
+    if (ctx.scene.walls.model == WallModel::ghosts && !ctx.walls.empty()) {
+      const PS& ps = ctx.state.particles;
+      images_.begin_step(ctx.walls, ctx.cells, field_view(ps), ps.owned(), ps.size(), ctx.threading);
+      ctx.images = &images_;
+    }
     System sys{*this, ctx};
     SymplecticEuler::step(sys, ctx.dt);
+    ctx.images = nullptr;
   }
 
  private:
@@ -358,6 +378,8 @@ class ImprovedScheme final : public Scheme {
   // for compression, and grow if a step needs more (at h = 2 dp, about 45
   // neighbours, the first step falls back to the cell loop and grows them).
   NeighbourList<D> list_;
+  // The step's wall images (walls.model = "ghosts").
+  WallImages images_;
 };
 
 /// The baseline: cubic spline, eq. (7) with Cleary's viscosity (8) and

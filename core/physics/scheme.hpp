@@ -26,6 +26,8 @@
 
 namespace reefsph {
 
+class WallImages;
+
 /// What a scheme's step works on. Owned by the Simulation.
 struct StepContext {
   SimState& state;
@@ -38,6 +40,9 @@ struct StepContext {
   double dt;
   Vec2 gravity;
   long lost = 0;  // particles found behind a wall in this step
+  // This step's wall images, when the scheme keeps them for its passes
+  // (wall_ghosts.hpp); null: every pass scans for them.
+  WallImages* images = nullptr;
 };
 
 class Scheme {

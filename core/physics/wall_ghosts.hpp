@@ -28,8 +28,11 @@
 /// fixed order, so results stay bitwise the same at any ranks x threads.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <vector>
 
 #include "core/geometry/walls.hpp"
 #include "core/particles/cell_list.hpp"
@@ -44,43 +47,121 @@ struct GhostFluid {
   Vec2 g;  // gravity vector, m/s^2
 };
 
-/// The sums of `terms` over the wall images of particle a's neighbours.
+namespace detail {
+
+/// Which mirrors an image goes through, packed with the neighbour's index
+/// into one recorded entry: b | kind << 30 (0: wall 0, 1: wall 1, 2: both).
+constexpr int kImageKindShift = 30;
+constexpr std::uint32_t kImageIndexMask = (std::uint32_t{1} << kImageKindShift) - 1;
+
+/// Where a scan writes the images it finds, in summation order; `n` counts
+/// them all, also those past `cap`.
+struct ImageRecord {
+  std::uint32_t* out;
+  int cap;
+  int n = 0;
+};
+
+/// The image sums of one particle, fed one candidate image at a time.
 template <class Kernel, class Terms>
-Accumulator<2> ghost_sums(const CellList<2>& cells, const FieldView<2>& f, const Kernel& kernel, const Terms& terms,
-                          std::size_t a, const Walls::Mirrors& mir, const GhostFluid& fl) {
-  constexpr int B = detail::kBlock;
-  if (mir.count == 0) return {};
+class ImageSummer {
+ public:
+  static constexpr int B = kBlock;
+  ImageSummer(const FieldView<2>& f, const Kernel& kernel, const Terms& terms, std::size_t a,
+              const Walls::Mirrors& mir, const GhostFluid& fl)
+      : f_(f), kernel_(kernel), terms_(terms), mir_(mir), fl_(fl), xa_(f.x[0][a], f.x[1][a]) {
+    for (int d = 0; d < 2; ++d) {
+      L_.x[d][0] = f.x[d][a];
+      L_.v[d][0] = f.v[d][a];
+    }
+    L_.rho[0] = f.rho[a];
+    L_.p[0] = f.p[a];
+    L_.m[0] = f.m[a];
+    for (double& z : L_.zero) z = 0.0;
+    for (int k = 0; k < 3; ++k) L_.corr[k][0] = f.L[k][a];
+    s2_ = kernel.support() * kernel.support();
+    inv_c2_ = 1.0 / (fl.c0 * fl.c0);
+  }
+  /// The image of b of the given kind, added when it lies within the
+  /// support (true); b must be in front of the walls it goes through.
+  bool add(std::uint32_t b, int kind) {
+    const bool through0 = kind != 1, through1 = kind != 0;
+    const Vec2 xb(f_.x[0][b], f_.x[1][b]);
+    Vec2 xi = xb, vi(f_.v[0][b], f_.v[1][b]);
+    if (through0) {
+      xi = mir_.m[0].image(xi);
+      vi = mir_.m[0].image_velocity(vi);
+    }
+    if (through1) {
+      xi = mir_.m[1].image(xi);
+      vi = mir_.m[1].image_velocity(vi);
+    }
+    const Vec2 dx = xa_ - xi;
+    const double r2 = dx.x() * dx.x() + dx.y() * dx.y();
+    if (r2 >= s2_) return false;
+    const double head = fl_.rho0 * fl_.g.dot(xi - xb);  // rho0 g . (r_b' - r_b), Pa
+    const int j = n_ + 1;
+    L_.x[0][j] = xi.x();
+    L_.x[1][j] = xi.y();
+    L_.v[0][j] = vi.x();
+    L_.v[1][j] = vi.y();
+    L_.p[j] = f_.p[b] + head;
+    L_.rho[j] = f_.rho[b] + head * inv_c2_;
+    L_.m[j] = f_.m[b];
+    for (int k = 0; k < 3; ++k) L_.corr[k][j] = L_.corr[k][0];
+    idx_[n_] = static_cast<std::uint32_t>(j);
+    r2s_[n_++] = r2;
+    if (n_ == B) flush();
+    return true;
+  }
+  Accumulator<2> total() {
+    flush();
+    return sum_.total();
+  }
+
+ private:
+  void flush() {
+    if (n_ == 0) return;
+    for (int j = 0; j < n_; ++j) {
+      const double r = std::sqrt(r2s_[j]);
+      F_[j] = kernel_.F(r);
+      if constexpr (Terms::needs_W) W_[j] = kernel_.W(r);
+    }
+    const FieldView<2> lf{{L_.x[0], L_.x[1]},         {L_.v[0], L_.v[1]}, L_.rho, L_.p, L_.m, {L_.zero, L_.zero},
+                          {L_.corr[0], L_.corr[1], L_.corr[2]}};
+    sum_.add(lf, 0, idx_, F_, W_, n_, terms_);
+    n_ = 0;
+  }
   // A small field view: entry 0 is particle a, entries 1..n the images of one block.
   struct Local {
     double x[2][B + 1], v[2][B + 1], rho[B + 1], p[B + 1], m[B + 1], zero[B + 1], corr[3][B + 1];
-  } L;
-  for (int d = 0; d < 2; ++d) {
-    L.x[d][0] = f.x[d][a];
-    L.v[d][0] = f.v[d][a];
-  }
-  L.rho[0] = f.rho[a];
-  L.p[0] = f.p[a];
-  L.m[0] = f.m[a];
-  for (double& z : L.zero) z = 0.0;
-  for (int k = 0; k < 3; ++k) L.corr[k][0] = f.L[k][a];
-  const FieldView<2> lf{
-      {L.x[0], L.x[1]}, {L.v[0], L.v[1]}, L.rho, L.p, L.m, {L.zero, L.zero}, {L.corr[0], L.corr[1], L.corr[2]}};
-  std::uint32_t idx[B];
-  alignas(64) double r2s[B], F[B], W[B];
-  int n = 0;
-  detail::Summer<2, Terms> sum;
-  auto flush = [&] {
-    for (int j = 0; j < n; ++j) {
-      const double r = std::sqrt(r2s[j]);
-      F[j] = kernel.F(r);
-      if constexpr (Terms::needs_W) W[j] = kernel.W(r);
-    }
-    if (n > 0) sum.add(lf, 0, idx, F, W, n, terms);
-    n = 0;
   };
+  const FieldView<2>& f_;
+  const Kernel& kernel_;
+  const Terms& terms_;
+  const Walls::Mirrors& mir_;
+  const GhostFluid& fl_;
+  Vec2 xa_;
+  double s2_, inv_c2_;
+  Local L_;
+  std::uint32_t idx_[B];
+  alignas(64) double r2s_[B], F_[B], W_[B];
+  int n_ = 0;
+  Summer<2, Terms> sum_;
+};
+
+}  // namespace detail
+
+/// The sums of `terms` over the wall images of particle a's neighbours,
+/// found by scanning the cells around a. With `record`, the images found
+/// are also written there, in summation order, for ghost_sums_replay.
+template <class Kernel, class Terms>
+Accumulator<2> ghost_sums(const CellList<2>& cells, const FieldView<2>& f, const Kernel& kernel, const Terms& terms,
+                          std::size_t a, const Walls::Mirrors& mir, const GhostFluid& fl,
+                          detail::ImageRecord* record = nullptr) {
+  if (mir.count == 0) return {};
+  detail::ImageSummer<Kernel, Terms> sum(f, kernel, terms, a, mir, fl);
   const Vec2 xa(f.x[0][a], f.x[1][a]);
-  const double s2 = kernel.support() * kernel.support();
-  const double inv_c2 = 1.0 / (fl.c0 * fl.c0);
   const auto stencil = cells.stencil(cells.rank_of_point(xa));
   // Images through wall 0, through wall 1, and through both (a corner).
   const int images = mir.count == 2 ? 3 : 1;
@@ -91,31 +172,9 @@ Accumulator<2> ghost_sums(const CellList<2>& cells, const FieldView<2>& f, const
         const Vec2 xb(f.x[0][b], f.x[1][b]);
         if (through0 && mir.m[0].side(xb) < 0.0) continue;
         if (through1 && mir.m[1].side(xb) < 0.0) continue;
-        Vec2 xi = xb, vi(f.v[0][b], f.v[1][b]);
-        if (through0) {
-          xi = mir.m[0].image(xi);
-          vi = mir.m[0].image_velocity(vi);
-        }
-        if (through1) {
-          xi = mir.m[1].image(xi);
-          vi = mir.m[1].image_velocity(vi);
-        }
-        const Vec2 dx = xa - xi;
-        const double r2 = dx.x() * dx.x() + dx.y() * dx.y();
-        if (r2 >= s2) continue;
-        const double head = fl.rho0 * fl.g.dot(xi - xb);  // rho0 g . (r_b' - r_b), Pa
-        const int j = n + 1;
-        L.x[0][j] = xi.x();
-        L.x[1][j] = xi.y();
-        L.v[0][j] = vi.x();
-        L.v[1][j] = vi.y();
-        L.p[j] = f.p[b] + head;
-        L.rho[j] = f.rho[b] + head * inv_c2;
-        L.m[j] = f.m[b];
-        for (int k = 0; k < 3; ++k) L.corr[k][j] = L.corr[k][0];
-        idx[n] = static_cast<std::uint32_t>(j);
-        r2s[n++] = r2;
-        if (n == B) flush();
+        if (!sum.add(b, im) || !record) continue;
+        if (record->n < record->cap) record->out[record->n] = b | static_cast<std::uint32_t>(im) << detail::kImageKindShift;
+        ++record->n;
       }
     };
     for (const auto nb : stencil) {
@@ -125,9 +184,106 @@ Accumulator<2> ghost_sums(const CellList<2>& cells, const FieldView<2>& f, const
       visit(cells.halo_begin(c), cells.halo_end(c));
     }
   }
-  flush();
   return sum.total();
 }
+
+/// The same sums over images recorded by ghost_sums at the same positions
+/// (other fields may have changed): the same images in the same order and
+/// blocks, so bitwise the sums a new scan would give.
+template <class Kernel, class Terms>
+Accumulator<2> ghost_sums_replay(const FieldView<2>& f, const Kernel& kernel, const Terms& terms, std::size_t a,
+                                 const Walls::Mirrors& mir, const GhostFluid& fl, const std::uint32_t* entries,
+                                 int count) {
+  if (count == 0) return {};
+  detail::ImageSummer<Kernel, Terms> sum(f, kernel, terms, a, mir, fl);
+  for (int k = 0; k < count; ++k)
+    sum.add(entries[k] & detail::kImageIndexMask, static_cast<int>(entries[k] >> detail::kImageKindShift));
+  return sum.total();
+}
+
+/// The wall images of one time step. begin_step() finds every owned
+/// particle's mirrors once; the first pass of the step that asks for a
+/// particle's images scans the cells and records them; the step's later
+/// passes, which see the same positions, replay them (ghost_sums_replay).
+/// Storage is a fixed number of slots per particle that has mirrors; a
+/// particle with more images than slots is scanned at every pass of that
+/// step, and the slots grow at the next begin_step().
+class WallImages {
+ public:
+  explicit WallImages(int slots = 32) : slots_(slots) {}
+  /// Particles with mirrors get a slot; positions must not change until the
+  /// step's last image pass.
+  void begin_step(const Walls& walls, const CellList<2>& cells, const FieldView<2>& f, std::size_t n_owned,
+                  std::size_t n_total, Threading threading) {
+    grow();
+    slot_.resize(n_owned);
+    const long n = static_cast<long>(n_owned);
+#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
+    for (long i = 0; i < n; ++i) {
+      const Vec2 x(f.x[0][i], f.x[1][i]);
+      slot_[static_cast<std::size_t>(i)] = walls.mirrors(x, cells.rank_of_point(x)).count > 0 ? 1 : 0;
+    }
+    int used = 0;
+    for (auto& s : slot_) s = s ? used++ : -1;
+    if (static_cast<std::size_t>(used) > mirrors_.size()) {
+      mirrors_.resize(static_cast<std::size_t>(used) + static_cast<std::size_t>(used) / 4);
+      count_.resize(mirrors_.size());
+      entries_.resize(mirrors_.size() * static_cast<std::size_t>(slots_));
+    }
+    used_ = used;
+    // Indices past the packed entry's room cannot be recorded: scan them.
+    const bool recordable = n_total <= detail::kImageIndexMask;
+#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
+    for (long i = 0; i < n; ++i) {
+      const int s = slot_[static_cast<std::size_t>(i)];
+      if (s < 0) continue;
+      const Vec2 x(f.x[0][i], f.x[1][i]);
+      mirrors_[static_cast<std::size_t>(s)] = walls.mirrors(x, cells.rank_of_point(x));
+      count_[static_cast<std::size_t>(s)] = recordable ? kUnrecorded : kScan;
+    }
+  }
+  /// -1: particle a has no mirrors.
+  int slot(std::size_t a) const { return slot_[a]; }
+  const Walls::Mirrors& mirrors(int s) const { return mirrors_[static_cast<std::size_t>(s)]; }
+  /// The recorded images of slot s, or nullptr if they must be scanned
+  /// (record() then tells where a scan may record them).
+  const std::uint32_t* replay(int s, int& count) const {
+    count = count_[static_cast<std::size_t>(s)];
+    return count >= 0 ? entries_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(slots_) : nullptr;
+  }
+  /// Where the scan of slot s records its images (nullptr: do not record).
+  detail::ImageRecord* record(int s, detail::ImageRecord& rec) {
+    if (count_[static_cast<std::size_t>(s)] != kUnrecorded) return nullptr;
+    rec = {entries_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(slots_), slots_, 0};
+    return &rec;
+  }
+  /// After a recording scan of slot s.
+  void recorded(int s, const detail::ImageRecord& rec) {
+    count_[static_cast<std::size_t>(s)] = rec.n <= rec.cap ? rec.n : -rec.n;  // -n: overflowed
+  }
+  int slots() const { return slots_; }
+
+ private:
+  static constexpr int kUnrecorded = -1;
+  static constexpr int kScan = std::numeric_limits<int>::min();
+  /// More slots when the last step overflowed them.
+  void grow() {
+    int need = 0;
+    for (int s = 0; s < used_; ++s)
+      if (count_[static_cast<std::size_t>(s)] < kUnrecorded && count_[static_cast<std::size_t>(s)] != kScan)
+        need = std::max(need, -count_[static_cast<std::size_t>(s)]);
+    if (need > slots_) {
+      slots_ = need + need / 4 + 1;
+      entries_.assign(mirrors_.size() * static_cast<std::size_t>(slots_), 0);
+    }
+  }
+  int slots_;
+  int used_ = 0;
+  std::vector<int> slot_;
+  std::vector<Walls::Mirrors> mirrors_;
+  std::vector<int> count_;
+  std::vector<std::uint32_t> entries_;
+};
 
 /// acc plus the sums of the wall images (every field the terms write).
 inline Accumulator<2> plus(Accumulator<2> acc, const Accumulator<2>& g) {
