@@ -115,12 +115,15 @@ class Summer {
 };
 
 /// The pairs of one particle within the support, gathered a block at a time.
+/// Only [0, n) is ever read: the constructor leaves the arrays unset (a
+/// zeroed block cost 6% of a force pass, written for every particle).
 struct PairBlock {
   alignas(64) std::uint32_t b[kBlock];
   alignas(64) double r2[kBlock];
   alignas(64) double F[kBlock];
   alignas(64) double W[kBlock];
-  int n = 0;
+  int n;
+  PairBlock() : n(0) {}  // NOLINT(cppcoreguidelines-pro-type-member-init): see above
 };
 
 /// What a loop tells an observer (the neighbour-list recorder): a particle's
@@ -142,6 +145,9 @@ struct Gatherer {
   std::size_t a;
   PairBlock blk;
   Summer<D, Terms> sum;
+
+  Gatherer(const FieldView<D>& f_, const Kernel& k, const Terms& t, Observer& o, double s2_, std::size_t a_)
+      : f(f_), kernel(k), terms(t), observer(o), s2(s2_), a(a_) {}
 
   /// Candidates b in [b0, b1): keep those within the support, branch-free.
   void candidates(std::uint32_t b0, std::uint32_t b1) {
@@ -190,8 +196,7 @@ void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& ke
     if (b0 == e0) continue;
     const auto stencil = cells.stencil(static_cast<std::size_t>(r));
     for (auto a = b0; a < e0; ++a) {
-      detail::Gatherer<D, Kernel, Terms, std::remove_reference_t<Observer>> g{f,  kernel, terms, observer,
-                                                                              s2, a,      {},    {}};
+      detail::Gatherer<D, Kernel, Terms, std::remove_reference_t<Observer>> g(f, kernel, terms, observer, s2, a);
       observer.begin(a);
       for (const auto nb : stencil) {
         if (nb < 0) continue;
