@@ -2,6 +2,7 @@
 // cell edges and at the support radius); the Morton permutation keeps every
 // field of a particle together.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <map>
@@ -136,4 +137,30 @@ TEST(CellList, MortonKeyInterleavesBits) {
   EXPECT_EQ(morton_key<2>({3, 3}), 15u);
   EXPECT_EQ(morton_key<2>({4, 0}), 16u);
   EXPECT_EQ(morton_key<3>({1, 1, 1}), 7u);
+}
+
+TEST(CellList, ThreadedBuildGivesTheSerialOrder) {
+  // The threaded sort cuts the particles into chunks and lays the chunks'
+  // counts out cell by cell; the result must be the serial sort's exactly
+  // (owned and halo blocks, every column, every cell range), or runs would
+  // depend on the thread count. 20,000 particles: above the size at which
+  // the build threads; ids out of storage order, a quarter as halo.
+  omp_set_num_threads(3);
+  ParticleSet<2> serial = cloud(20000, 0.0, 1.0, 0.05, 7);
+  serial.set_owned(15000);
+  for (std::size_t i = 0; i < serial.size(); ++i) serial.v(0)[i] = static_cast<double>(i);  // a carried column
+  ParticleSet<2> threaded = serial;
+  CellList<2> a, b;
+  for (CellList<2>* cl : {&a, &b}) cl->setup(Grid<2>::cover(Vec2(-0.1, -0.1), Vec2(1.1, 1.1), 0.05), 20000);
+  a.build(serial, Threading::serial);
+  b.build(threaded, Threading::openmp);
+  for (std::size_t i = 0; i < serial.size(); ++i) {
+    ASSERT_EQ(threaded.id()[i], serial.id()[i]) << "at " << i;
+    ASSERT_EQ(threaded.v(0)[i], serial.v(0)[i]) << "at " << i;
+  }
+  for (std::size_t r = 0; r < a.cells(); ++r) {
+    ASSERT_EQ(a.begin(r), b.begin(r)) << "cell " << r;
+    ASSERT_EQ(a.halo_begin(r), b.halo_begin(r)) << "cell " << r;
+  }
+  ASSERT_EQ(a.end(a.cells() - 1), b.end(b.cells() - 1));
 }

@@ -20,6 +20,7 @@
 
 #include "core/geometry/vec.hpp"
 #include "core/particles/particles.hpp"
+#include "core/particles/threading.hpp"
 
 namespace reefsph {
 
@@ -131,19 +132,23 @@ class CellList {
   /// Sort `ps` into cell order and rebuild the cell ranges. Owned particles
   /// [0, owned) and halo particles [owned, size) are sorted separately, so
   /// each keeps its own contiguous block; a cell's particles are its owned
-  /// range followed by its halo range.
-  void build(ParticleSet<D>& ps) {
+  /// range followed by its halo range. The order is unique (a stable sort by
+  /// cell, then id within each cell), so it is the same at any thread count.
+  void build(ParticleSet<D>& ps, Threading threading = Threading::serial) {
     const std::size_t n = ps.size();
     cell_of_.resize(n);
     perm_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    const long ln = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
+    for (long li = 0; li < ln; ++li) {
+      const auto i = static_cast<std::size_t>(li);
       std::array<int, D> c{};
       for (int d = 0; d < D; ++d) c[d] = grid_.coord(d, ps.x(d)[i]);
       cell_of_[i] = rank_of_linear_[grid_.linear(c)];
     }
-    sort_block(ps, 0, ps.owned(), owned_start_);
-    sort_block(ps, ps.owned(), n, halo_start_);
-    ps.permute(perm_);
+    sort_block(ps, 0, ps.owned(), owned_start_, threading);
+    sort_block(ps, ps.owned(), n, halo_start_, threading);
+    ps.permute(perm_, threading);
   }
 
   const Grid<D>& grid() const { return grid_; }
@@ -179,24 +184,53 @@ class CellList {
 
  private:
   /// Stable counting sort of [lo, hi) by cell rank into perm_[lo, hi), then
-  /// each cell ordered by global id; start[r] are absolute indices.
-  void sort_block(const ParticleSet<D>& ps, std::size_t lo, std::size_t hi, std::vector<std::uint32_t>& start) {
+  /// each cell ordered by global id; start[r] are absolute indices. Threaded,
+  /// the range is cut into one chunk per thread: each counts its chunk's
+  /// cells, the chunks' counts are laid out cell by cell in chunk order, and
+  /// each places its particles, which is the serial sort's order exactly.
+  void sort_block(const ParticleSet<D>& ps, std::size_t lo, std::size_t hi, std::vector<std::uint32_t>& start,
+                  Threading threading) {
     const std::size_t nc = grid_.cells();
-    std::fill(start.begin(), start.end(), 0u);
-    for (std::size_t i = lo; i < hi; ++i) ++start[cell_of_[i] + 1];
-    start[0] = static_cast<std::uint32_t>(lo);
-    for (std::size_t r = 0; r < nc; ++r) start[r + 1] += start[r];
-    for (std::size_t i = lo; i < hi; ++i) perm_[start[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-    for (std::size_t r = nc; r > 0; --r) start[r] = start[r - 1];
-    start[0] = static_cast<std::uint32_t>(lo);
-    const auto id = ps.id();
+    const int chunks = threading == Threading::openmp && hi - lo > 4096 ? std::min(max_threads(), kMaxChunks) : 1;
+    if (chunk_count_.size() < static_cast<std::size_t>(chunks) * nc)
+      chunk_count_.resize(static_cast<std::size_t>(chunks) * nc);
+    const std::size_t len = hi - lo;
+    auto chunk_lo = [&](int t) { return lo + len * static_cast<std::size_t>(t) / static_cast<std::size_t>(chunks); };
+#pragma omp parallel for schedule(static, 1) num_threads(chunks) if (chunks > 1)
+    for (int t = 0; t < chunks; ++t) {
+      std::uint32_t* count = chunk_count_.data() + static_cast<std::size_t>(t) * nc;
+      std::fill(count, count + nc, 0u);
+      for (std::size_t i = chunk_lo(t); i < chunk_lo(t + 1); ++i) ++count[cell_of_[i]];
+    }
+    // Exclusive offsets: cell by cell, chunk by chunk within a cell.
+    std::uint32_t next = static_cast<std::uint32_t>(lo);
     for (std::size_t r = 0; r < nc; ++r) {
+      start[r] = next;
+      for (int t = 0; t < chunks; ++t) {
+        std::uint32_t& c = chunk_count_[static_cast<std::size_t>(t) * nc + r];
+        const std::uint32_t k = c;
+        c = next;
+        next += k;
+      }
+    }
+    start[nc] = next;
+#pragma omp parallel for schedule(static, 1) num_threads(chunks) if (chunks > 1)
+    for (int t = 0; t < chunks; ++t) {
+      std::uint32_t* offset = chunk_count_.data() + static_cast<std::size_t>(t) * nc;
+      for (std::size_t i = chunk_lo(t); i < chunk_lo(t + 1); ++i) perm_[offset[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    }
+    const auto id = ps.id();
+    const long lnc = static_cast<long>(nc);
+#pragma omp parallel for schedule(static, 256) if (chunks > 1)
+    for (long lr = 0; lr < lnc; ++lr) {
+      const auto r = static_cast<std::size_t>(lr);
       auto* b = perm_.data() + start[r];
       auto* e = perm_.data() + start[r + 1];
       for (auto* i = b + 1; i < e; ++i)  // insertion sort: cells hold a handful of particles
         for (auto* j = i; j > b && id[*(j - 1)] > id[*j]; --j) std::swap(*(j - 1), *j);
     }
   }
+  static constexpr int kMaxChunks = 64;
 
   Grid<D> grid_;
   std::vector<std::uint32_t> linear_of_rank_, rank_of_linear_;
@@ -204,6 +238,7 @@ class CellList {
   std::vector<std::uint32_t> owned_start_, halo_start_;
   std::vector<std::uint32_t> cell_of_;
   std::vector<std::uint32_t> perm_;
+  std::vector<std::uint32_t> chunk_count_;  // per chunk and cell: counts, then offsets
 };
 
 }  // namespace reefsph

@@ -23,6 +23,8 @@
 #include <span>
 #include <vector>
 
+#include "core/particles/threading.hpp"
+
 namespace reefsph {
 
 template <int D>
@@ -119,15 +121,17 @@ class ParticleSet {
 
   /// Reorder every carried column: new[i] = old[perm[i]]. perm must be a
   /// permutation of [0, size()). Uses preallocated scratch; allocates nothing.
-  void permute(std::span<const std::uint32_t> perm) {
+  void permute(std::span<const std::uint32_t> perm, Threading threading = Threading::serial) {
     assert(perm.size() == size());
-    const std::size_t n = size();
+    const long n = static_cast<long>(size());
     for (int k = 0; k < kNumCarried; ++k) {
       auto& c = cols_[k];
-      for (std::size_t i = 0; i < n; ++i) scratch_[i] = c[perm[i]];
+#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
+      for (long i = 0; i < n; ++i) scratch_[static_cast<std::size_t>(i)] = c[perm[static_cast<std::size_t>(i)]];
       c.swap(scratch_);
     }
-    for (std::size_t i = 0; i < n; ++i) scratch_id_[i] = id_[perm[i]];
+#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
+    for (long i = 0; i < n; ++i) scratch_id_[static_cast<std::size_t>(i)] = id_[perm[static_cast<std::size_t>(i)]];
     id_.swap(scratch_id_);
   }
 

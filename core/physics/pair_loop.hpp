@@ -21,8 +21,6 @@
 
 namespace reefsph {
 
-/// How a loop driver runs; a property of the call, never of a term.
-enum class Threading { serial, openmp };
 
 namespace detail {
 

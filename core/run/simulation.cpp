@@ -77,7 +77,7 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
 
 void Simulation::redistribute() {
   domain_.exchange(state_.particles);
-  cells_.build(state_.particles);
+  cells_.build(state_.particles, threading_);
   domain_.reordered(cells_.last_permutation());
   halo_current_ = true;
 }
