@@ -1,8 +1,11 @@
 // Micro-benchmarks of the core loops: kernel evaluation, cell-list build
-// (Morton sort) and the force and continuity passes of the improved scheme.
+// (Morton sort) and each pair pass of the schemes (the force pass with and
+// without recording its pairs, continuity over the cells and replayed,
+// continuity with delta-SPH diffusion, the renormalisation sums, the
+// conventional fused pass) at N = 1e4, 1e5, 2.9e5 and 1e6, 1 and 2 threads.
 // Particles sit on a jittered lattice block at water density, so the density
 // (neighbours per particle) is fixed as N grows. Counters report particles
-// (or pair evaluations) per second.
+// and pairs within the support per second.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -10,6 +13,7 @@
 #include <random>
 
 #include "core/particles/cell_list.hpp"
+#include "core/particles/neighbour_list.hpp"
 #include "core/physics/kernels.hpp"
 #include "core/physics/pair_loop.hpp"
 
@@ -86,38 +90,110 @@ void BM_CellListBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_CellListBuild)->RangeMultiplier(4)->Range(1 << 12, 1 << 18)->Unit(benchmark::kMillisecond);
 
+// Pairs within the support of the block (a itself included), per pass.
+double pairs_of(const Block& b, const WendlandC2<2>& k) {
+  double pairs = 0;
+  NeighbourList<2> list;
+  list.reserve(b.ps.size(), 64);
+  list.prepare(b.ps.size());
+  pair_loop_recording<2>(
+      b.cells, field_view(b.ps), k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {},
+      Threading::serial, list);
+  for (std::size_t a = 0; a < b.ps.size(); ++a) pairs += list.count(a);
+  return pairs;
+}
+
+void rates(benchmark::State& state, const Block& b, double pairs) {
+  state.counters["particles_per_s"] =
+      benchmark::Counter(static_cast<double>(b.ps.size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["pairs_per_particle"] = pairs / static_cast<double>(b.ps.size());
+  state.SetLabel("N=" + std::to_string(b.ps.size()) + " threads=" + std::to_string(state.range(1)));
+}
+
+// A pass over the cell lists (the force pass searches the cells; with
+// `record`, it also records the pairs, as the symplectic step's first pass).
 template <class Terms>
-void pass(benchmark::State& state, const Terms& terms) {
+void pass(benchmark::State& state, const Terms& terms, bool record = false) {
   Block b = make_block(state.range(0));
   const Threading th = threading_for(static_cast<int>(state.range(1)));
   const WendlandC2<2> k{kH};
   std::vector<double> out(b.ps.size());
   const auto f = field_view(b.ps);
+  NeighbourList<2> list;
+  list.reserve(b.ps.size(), 64);
+  auto store = [&](std::size_t a, const Accumulator<2>& acc) { out[a] = acc.a[0] + acc.drho + acc.M[0]; };
   for (auto _ : state) {
-    pair_loop<2>(
-        b.cells, f, k, terms, [&](std::size_t a, const Accumulator<2>& acc) { out[a] = acc.a[0] + acc.drho; }, th);
+    if (record) {
+      list.prepare(b.ps.size());
+      pair_loop_recording<2>(b.cells, f, k, terms, store, th, list);
+    } else {
+      pair_loop<2>(b.cells, f, k, terms, store, th);
+    }
     benchmark::ClobberMemory();
   }
-  state.counters["particles_per_s"] =
-      benchmark::Counter(static_cast<double>(b.ps.size()), benchmark::Counter::kIsIterationInvariantRate);
-  state.SetLabel("N=" + std::to_string(b.ps.size()) + " threads=" + std::to_string(state.range(1)));
+  rates(state, b, pairs_of(b, k));
 }
 
-void BM_ForcePassImproved(benchmark::State& state) {
-  const double eta2 = 0.01 * kH * kH;
-  pass(state, TermList<2, PressureEnergyConsistent<2>, ArtificialViscosity<2>>{
-                  {PressureEnergyConsistent<2>{}, ArtificialViscosity<2>{0.1, kH, eta2}}});
+// A pass replayed from the recorded pairs (the continuity and renormalisation
+// passes of the symplectic step).
+template <class Terms>
+void replay(benchmark::State& state, const Terms& terms) {
+  Block b = make_block(state.range(0));
+  const Threading th = threading_for(static_cast<int>(state.range(1)));
+  const WendlandC2<2> k{kH};
+  std::vector<double> out(b.ps.size());
+  const auto f = field_view(b.ps);
+  NeighbourList<2> list;
+  list.reserve(b.ps.size(), 64);
+  list.prepare(b.ps.size());
+  pair_loop_recording<2>(
+      b.cells, f, k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {}, th, list);
+  for (auto _ : state) {
+    list_pair_loop<2>(
+        list, b.ps.size(), f, k, terms, [&](std::size_t a, const Accumulator<2>& acc) { out[a] = acc.drho + acc.M[0]; },
+        th);
+    benchmark::ClobberMemory();
+  }
+  rates(state, b, pairs_of(b, k));
 }
-BENCHMARK(BM_ForcePassImproved)
-    ->ArgsProduct({{1 << 14, 1 << 16, 1 << 18}, {1, 2}})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+
+const std::vector<std::vector<int64_t>> kSizes = {{10000, 100000, 290000, 1000000}, {1, 2}};
+
+const double kEta2 = 0.01 * kH * kH;
+using Improved = TermList<2, PressureEnergyConsistent<2>, ArtificialViscosity<2>>;
+const Improved kImproved{{PressureEnergyConsistent<2>{}, ArtificialViscosity<2>{0.1, kH, kEta2}}};
+
+void BM_ForcePassImproved(benchmark::State& state) { pass(state, kImproved, true); }
+BENCHMARK(BM_ForcePassImproved)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ForcePassImprovedNoRecord(benchmark::State& state) { pass(state, kImproved); }
+BENCHMARK(BM_ForcePassImprovedNoRecord)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ContinuityPass(benchmark::State& state) { pass(state, TermList<2, Continuity<2>>{}); }
-BENCHMARK(BM_ContinuityPass)
-    ->ArgsProduct({{1 << 14, 1 << 16, 1 << 18}, {1, 2}})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_ContinuityPass)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ContinuityReplay(benchmark::State& state) { replay(state, TermList<2, Continuity<2>>{}); }
+BENCHMARK(BM_ContinuityReplay)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ContinuityDiffusionReplay(benchmark::State& state) {
+  replay(state, TermList<2, Continuity<2>, DeltaDiffusion<2>>{{Continuity<2>{}, DeltaDiffusion<2>{0.1, kH, kC0, true}}});
+}
+BENCHMARK(BM_ContinuityDiffusionReplay)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RenormalisationReplay(benchmark::State& state) {
+  replay(state, TermList<2, RenormalisationSums<2>>{{RenormalisationSums<2>{1.0 / WendlandC2<2>{kH}.W(kDp)}}});
+}
+BENCHMARK(BM_RenormalisationReplay)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FusedPassConventional(benchmark::State& state) {
+  // The conventional scheme's one pass (its kernel is the cubic spline; the
+  // Wendland kernel here keeps the pair count comparable).
+  pass(state, TermList<2, PressureSymmetric<2>, ArtificialViscosity<2>, LaminarViscosity<2>, Continuity<2>>{
+                  {PressureSymmetric<2>{}, ArtificialViscosity<2>{0.1, kH, kEta2},
+                   LaminarViscosity<2>{4.96333, 1e-3, kEta2}, Continuity<2>{}}});
+}
+BENCHMARK(BM_FusedPassConventional)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
