@@ -90,6 +90,12 @@ void BM_CellListBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_CellListBuild)->RangeMultiplier(4)->Range(1 << 12, 1 << 18)->Unit(benchmark::kMillisecond);
 
+// Slots per particle of the recorded pairs, as the symplectic scheme starts
+// them (about 21 pairs per particle here; the list grows when a step needs
+// more). The recording's cost grows with the slots: each particle's row is
+// written whole to memory at N >= 1e5.
+constexpr int kSlots = 28;
+
 // Pairs within the support of the block (a itself included), per pass.
 double pairs_of(const Block& b, const WendlandC2<2>& k) {
   double pairs = 0;
@@ -121,7 +127,7 @@ void pass(benchmark::State& state, const Terms& terms, bool record = false) {
   std::vector<double> out(b.ps.size());
   const auto f = field_view(b.ps);
   NeighbourList<2> list;
-  list.reserve(b.ps.size(), 64);
+  list.reserve(b.ps.size(), kSlots);
   auto store = [&](std::size_t a, const Accumulator<2>& acc) { out[a] = acc.a[0] + acc.drho + acc.M[0]; };
   for (auto _ : state) {
     if (record) {
@@ -145,10 +151,12 @@ void replay(benchmark::State& state, const Terms& terms) {
   std::vector<double> out(b.ps.size());
   const auto f = field_view(b.ps);
   NeighbourList<2> list;
-  list.reserve(b.ps.size(), 64);
-  list.prepare(b.ps.size());
-  pair_loop_recording<2>(
-      b.cells, f, k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {}, th, list);
+  list.reserve(b.ps.size(), kSlots);
+  for (int i = 0; i < 2; ++i) {  // the second recording has the slots the first found it needs
+    list.prepare(b.ps.size());
+    pair_loop_recording<2>(
+        b.cells, f, k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {}, th, list);
+  }
   for (auto _ : state) {
     list_pair_loop<2>(
         list, b.ps.size(), f, k, terms, [&](std::size_t a, const Accumulator<2>& acc) { out[a] = acc.drho + acc.M[0]; },
