@@ -28,6 +28,10 @@ class NeighbourList {
   void reserve(std::size_t n, int slots) {
     slots_ = slots;
     n_ = n;
+    // Free the old rows before allocating the new: growing in place would
+    // hold both for a moment, and the peak resident memory with them.
+    std::vector<std::uint32_t>().swap(index_);
+    std::vector<double>().swap(F_);
     count_.assign(n, 0);
     index_.assign(n * static_cast<std::size_t>(slots), 0);
     F_.assign(n * static_cast<std::size_t>(slots), 0.0);
