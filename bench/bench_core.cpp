@@ -117,53 +117,61 @@ void rates(benchmark::State& state, const Block& b, double pairs) {
   state.SetLabel("N=" + std::to_string(b.ps.size()) + " threads=" + std::to_string(state.range(1)));
 }
 
+// What a pass benchmark works on: the block at the benchmark's N, its
+// threading, the kernel, somewhere to store, and a pair list.
+struct Setup {
+  Block b;
+  Threading th;
+  WendlandC2<2> k{kH};
+  std::vector<double> out;
+  FieldView<2> f;
+  NeighbourList<2> list;
+  explicit Setup(const benchmark::State& state)
+      : b(make_block(state.range(0))),
+        th(threading_for(static_cast<int>(state.range(1)))),
+        out(b.ps.size()),
+        f(field_view(b.ps)) {
+    list.reserve(b.ps.size(), kSlots);
+  }
+  Setup(const Setup&) = delete;
+  Setup& operator=(const Setup&) = delete;
+};
+
 // A pass over the cell lists (the force pass searches the cells; with
 // `record`, it also records the pairs, as the symplectic step's first pass).
 template <class Terms>
 void pass(benchmark::State& state, const Terms& terms, bool record = false) {
-  Block b = make_block(state.range(0));
-  const Threading th = threading_for(static_cast<int>(state.range(1)));
-  const WendlandC2<2> k{kH};
-  std::vector<double> out(b.ps.size());
-  const auto f = field_view(b.ps);
-  NeighbourList<2> list;
-  list.reserve(b.ps.size(), kSlots);
-  auto store = [&](std::size_t a, const Accumulator<2>& acc) { out[a] = acc.a[0] + acc.drho + acc.M[0]; };
+  Setup s(state);
+  auto store = [&](std::size_t a, const Accumulator<2>& acc) { s.out[a] = acc.a[0] + acc.drho + acc.M[0]; };
   for (auto _ : state) {
     if (record) {
-      list.prepare(b.ps.size());
-      pair_loop_recording<2>(b.cells, f, k, terms, store, th, list);
+      s.list.prepare(s.b.ps.size());
+      pair_loop_recording<2>(s.b.cells, s.f, s.k, terms, store, s.th, s.list);
     } else {
-      pair_loop<2>(b.cells, f, k, terms, store, th);
+      pair_loop<2>(s.b.cells, s.f, s.k, terms, store, s.th);
     }
     benchmark::ClobberMemory();
   }
-  rates(state, b, pairs_of(b, k));
+  rates(state, s.b, pairs_of(s.b, s.k));
 }
 
 // A pass replayed from the recorded pairs (the continuity and renormalisation
 // passes of the symplectic step).
 template <class Terms>
 void replay(benchmark::State& state, const Terms& terms) {
-  Block b = make_block(state.range(0));
-  const Threading th = threading_for(static_cast<int>(state.range(1)));
-  const WendlandC2<2> k{kH};
-  std::vector<double> out(b.ps.size());
-  const auto f = field_view(b.ps);
-  NeighbourList<2> list;
-  list.reserve(b.ps.size(), kSlots);
+  Setup s(state);
   for (int i = 0; i < 2; ++i) {  // the second recording has the slots the first found it needs
-    list.prepare(b.ps.size());
+    s.list.prepare(s.b.ps.size());
     pair_loop_recording<2>(
-        b.cells, f, k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {}, th, list);
+        s.b.cells, s.f, s.k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {}, s.th, s.list);
   }
   for (auto _ : state) {
     list_pair_loop<2>(
-        list, b.ps.size(), f, k, terms, [&](std::size_t a, const Accumulator<2>& acc) { out[a] = acc.drho + acc.M[0]; },
-        th);
+        s.list, s.b.ps.size(), s.f, s.k, terms,
+        [&](std::size_t a, const Accumulator<2>& acc) { s.out[a] = acc.drho + acc.M[0]; }, s.th);
     benchmark::ClobberMemory();
   }
-  rates(state, b, pairs_of(b, k));
+  rates(state, s.b, pairs_of(s.b, s.k));
 }
 
 const std::vector<std::vector<int64_t>> kSizes = {{10000, 100000, 290000, 1000000}, {1, 2}};

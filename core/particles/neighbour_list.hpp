@@ -46,13 +46,17 @@ class NeighbourList {
     max_count_ = 0;
     valid_ = false;
   }
-  /// The recording pass calls this for every pair within the support.
-  void record(std::size_t a, std::uint32_t b, double F) {
-    const int c = count_[a]++;
-    if (c < slots_) {
-      index_[a * static_cast<std::size_t>(slots_) + static_cast<std::size_t>(c)] = b;
-      F_[a * static_cast<std::size_t>(slots_) + static_cast<std::size_t>(c)] = F;
-    }
+  /// The recording pass calls this for each block of pairs within the
+  /// support, in summation order. Pairs past the slots are counted, not
+  /// stored: the list is then invalid (finish()).
+  void record_block(std::size_t a, const std::uint32_t* b, const double* F, int n) {
+    const int c = count_[a];
+    count_[a] = c + n;
+    const int fit = std::min(slots_ - c, n);
+    if (fit <= 0) return;
+    const std::size_t at = a * static_cast<std::size_t>(slots_) + static_cast<std::size_t>(c);
+    std::copy(b, b + fit, index_.data() + at);
+    std::copy(F, F + fit, F_.data() + at);
   }
   void begin_particle(std::size_t a) { count_[a] = 0; }
   /// After the recording pass: valid if no particle overflowed.
@@ -85,9 +89,7 @@ template <int D>
 struct Recorder {
   NeighbourList<D>& list;
   void begin(std::size_t a) const { list.begin_particle(a); }
-  void block(std::size_t a, const PairBlock& blk) const {
-    for (int j = 0; j < blk.n; ++j) list.record(a, blk.b[j], blk.F[j]);
-  }
+  void block(std::size_t a, const PairBlock& blk) const { list.record_block(a, blk.b, blk.F, blk.n); }
 };
 }  // namespace detail
 
