@@ -193,7 +193,8 @@ void BM_ContinuityReplay(benchmark::State& state) { replay(state, TermList<2, Co
 BENCHMARK(BM_ContinuityReplay)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ContinuityDiffusionReplay(benchmark::State& state) {
-  replay(state, TermList<2, Continuity<2>, DeltaDiffusion<2>>{{Continuity<2>{}, DeltaDiffusion<2>{0.1, kH, kC0, true}}});
+  replay(state,
+         TermList<2, Continuity<2>, DeltaDiffusion<2>>{{Continuity<2>{}, DeltaDiffusion<2>{0.1, kH, kC0, true}}});
 }
 BENCHMARK(BM_ContinuityDiffusionReplay)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -72,7 +72,8 @@ void BM_PeakFlops(benchmark::State& state) {
         for (int l = 0; l < kLanes; ++l) acc[c][l] = acc[c][l] * m + a;
     benchmark::DoNotOptimize(acc);
   }
-  state.counters["flops_per_s"] = benchmark::Counter(2.0 * kOps * kChains * kLanes, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["flops_per_s"] =
+      benchmark::Counter(2.0 * kOps * kChains * kLanes, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PeakFlops);
 
@@ -84,10 +85,12 @@ void BM_Triad(benchmark::State& state) {
   const long ln = static_cast<long>(n);
   for (auto _ : state) {
 #pragma omp parallel for schedule(static) num_threads(threads)
-    for (long i = 0; i < ln; ++i) a[static_cast<std::size_t>(i)] = b[static_cast<std::size_t>(i)] + s * c[static_cast<std::size_t>(i)];
+    for (long i = 0; i < ln; ++i)
+      a[static_cast<std::size_t>(i)] = b[static_cast<std::size_t>(i)] + s * c[static_cast<std::size_t>(i)];
     benchmark::ClobberMemory();
   }
-  state.counters["bytes_per_s"] = benchmark::Counter(24.0 * static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["bytes_per_s"] =
+      benchmark::Counter(24.0 * static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Triad)->ArgsProduct({{1 << 24}, {1, 2}})->ArgNames({"n", "threads"})->UseRealTime();
 

@@ -103,9 +103,10 @@ TEST(Regularise, LambdaIsOneInsideAndAboutAHalfOnTheSurfaceRow) {
 // full support (0.997) alone: with a threshold between the two rows the
 // second row shifted up towards the sparse surface and the water body rose.
 TEST(Regularise, DefaultSurfaceThresholdTakesTheTwoRowsUnderTheSurface) {
-  Config c = Config::from_string("[time]\nend = 0.1\n[particles]\ndp = 0.01\n[scheme]\nname = \"delta-plus\"\n"
-                                 "[[water]]\npolygon = [[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]]\n",
-                                 "t.toml");
+  Config c = Config::from_string(
+      "[time]\nend = 0.1\n[particles]\ndp = 0.01\n[scheme]\nname = \"delta-plus\"\n"
+      "[[water]]\npolygon = [[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]]\n",
+      "t.toml");
   const double threshold = read_scene(c).scheme.shifting_surface_lambda;
   const auto s = renormalisation_sums(block(0.0, 0.0));
   EXPECT_LT(renormalise(s.acc[at(15, kNy - 1)].M).lambda, threshold);

@@ -217,7 +217,8 @@ class CellList {
 #pragma omp parallel for schedule(static, 1) num_threads(chunks) if (chunks > 1)
     for (int t = 0; t < chunks; ++t) {
       std::uint32_t* offset = chunk_count_.data() + static_cast<std::size_t>(t) * nc;
-      for (std::size_t i = chunk_lo(t); i < chunk_lo(t + 1); ++i) perm_[offset[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+      for (std::size_t i = chunk_lo(t); i < chunk_lo(t + 1); ++i)
+        perm_[offset[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
     }
     const auto id = ps.id();
     const long lnc = static_cast<long>(nc);

@@ -42,11 +42,11 @@ class ParticleSet {
     kDrho,                  // density rate, kg/m^3/s (derived each step)
     kRhoHalf,               // leap-frog half-step density, kg/m^3
     kWork,                  // scratch for passes that must not overwrite inputs
-    kGradRho,                        // renormalised density gradient, kg/m^4 (delta-SPH diffusion; step-local)
-    kShift = kGradRho + D,           // particle shift of this step, m (step-local)
-    kCorr = kShift + D,              // corrected-gradient matrix L (xx, xy, yy in 2D; step-local)
+    kGradRho,               // renormalised density gradient, kg/m^4 (delta-SPH diffusion; step-local)
+    kShift = kGradRho + D,  // particle shift of this step, m (step-local)
+    kCorr = kShift + D,     // corrected-gradient matrix L (xx, xy, yy in 2D; step-local)
     kNumColumns = kCorr + D * (D + 1) / 2,
-    kNumCarried = kGradRho           // columns [0, kNumCarried) are a particle's state
+    kNumCarried = kGradRho  // columns [0, kNumCarried) are a particle's state
   };
 
   /// Reserve room for n particles (owned + halo); no allocation happens

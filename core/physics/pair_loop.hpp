@@ -21,7 +21,6 @@
 
 namespace reefsph {
 
-
 namespace detail {
 
 /// Pairs are summed in blocks: the terms of up to kBlock pairs are first

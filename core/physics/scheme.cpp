@@ -37,8 +37,7 @@ void run_pass(StepContext& ctx, const Kernel& k, const Terms& terms, Store&& sto
 /// A pass replayed from `list` when it holds this step's pairs (bitwise the
 /// sums of the loop that recorded them), run over the cell lists otherwise.
 template <class Kernel, class Terms, class Store>
-void replay_or_run(StepContext& ctx, const Kernel& k, const Terms& terms, Store&& store,
-                   const NeighbourList<D>* list) {
+void replay_or_run(StepContext& ctx, const Kernel& k, const Terms& terms, Store&& store, const NeighbourList<D>* list) {
   if (list && list->valid())
     list_pair_loop<D>(*list, ctx.state.particles.owned(), field_view(ctx.state.particles), k, terms, store,
                       ctx.threading);

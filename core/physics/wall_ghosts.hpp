@@ -67,8 +67,8 @@ template <class Kernel, class Terms>
 class ImageSummer {
  public:
   static constexpr int B = kBlock;
-  ImageSummer(const FieldView<2>& f, const Kernel& kernel, const Terms& terms, std::size_t a,
-              const Walls::Mirrors& mir, const GhostFluid& fl)
+  ImageSummer(const FieldView<2>& f, const Kernel& kernel, const Terms& terms, std::size_t a, const Walls::Mirrors& mir,
+              const GhostFluid& fl)
       : f_(f), kernel_(kernel), terms_(terms), mir_(mir), fl_(fl), xa_(f.x[0][a], f.x[1][a]) {
     for (int d = 0; d < 2; ++d) {
       L_.x[d][0] = f.x[d][a];
@@ -127,7 +127,12 @@ class ImageSummer {
       F_[j] = kernel_.F(r);
       if constexpr (Terms::needs_W) W_[j] = kernel_.W(r);
     }
-    const FieldView<2> lf{{L_.x[0], L_.x[1]},         {L_.v[0], L_.v[1]}, L_.rho, L_.p, L_.m, {L_.zero, L_.zero},
+    const FieldView<2> lf{{L_.x[0], L_.x[1]},
+                          {L_.v[0], L_.v[1]},
+                          L_.rho,
+                          L_.p,
+                          L_.m,
+                          {L_.zero, L_.zero},
                           {L_.corr[0], L_.corr[1], L_.corr[2]}};
     sum_.add(lf, 0, idx_, F_, W_, n_, terms_);
     n_ = 0;
@@ -173,7 +178,8 @@ Accumulator<2> ghost_sums(const CellList<2>& cells, const FieldView<2>& f, const
         if (through0 && mir.m[0].side(xb) < 0.0) continue;
         if (through1 && mir.m[1].side(xb) < 0.0) continue;
         if (!sum.add(b, im) || !record) continue;
-        if (record->n < record->cap) record->out[record->n] = b | static_cast<std::uint32_t>(im) << detail::kImageKindShift;
+        if (record->n < record->cap)
+          record->out[record->n] = b | static_cast<std::uint32_t>(im) << detail::kImageKindShift;
         ++record->n;
       }
     };
