@@ -16,7 +16,6 @@
 #include <omp.h>
 
 #include <cmath>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,23 +30,22 @@ namespace {
 const char* const kSchemes[] = {"improved", "conventional", "delta-plus"};
 
 // The tank holds 0.125 m^2 of water: N = 0.125 / dp^2 particles.
-std::unique_ptr<Simulation> tank(const std::string& scheme, long n, Threading th, SerialDomain& dom) {
+Scene tank(const std::string& scheme, long n) {
   const double dp = std::sqrt(0.125 / static_cast<double>(n));
   Config c = open_scene("hydrostatic", {"scheme.name=" + scheme, "particles.dp=" + std::to_string(dp)});
-  static Scene scene;  // the Simulation keeps a reference
-  scene = read_scene(c);
-  return std::make_unique<Simulation>(scene, dom, th);
+  return read_scene(c);
 }
 
 void BM_Step(benchmark::State& state) {
   const std::string scheme = kSchemes[state.range(0)];
   const int threads = static_cast<int>(state.range(2));
   omp_set_num_threads(threads);
+  const Scene scene = tank(scheme, state.range(1));
   SerialDomain dom;
-  auto sim = tank(scheme, state.range(1), threads > 1 ? Threading::openmp : Threading::serial, dom);
-  for (int s = 0; s < 3; ++s) sim->step();  // the neighbour list grows to its size
-  for (auto _ : state) sim->step();
-  const auto n = static_cast<double>(sim->state().particles.size());
+  Simulation sim(scene, dom, threads > 1 ? Threading::openmp : Threading::serial);
+  for (int s = 0; s < 3; ++s) sim.step();  // the neighbour list grows to its size
+  for (auto _ : state) sim.step();
+  const auto n = static_cast<double>(sim.state().particles.size());
   state.counters["particles"] = n;
   state.counters["particle_steps_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
   state.SetLabel(scheme + " N=" + std::to_string(static_cast<long>(n)) + " threads=" + std::to_string(threads));

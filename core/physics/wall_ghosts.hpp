@@ -237,6 +237,9 @@ class WallImages {
       entries_.resize(mirrors_.size() * static_cast<std::size_t>(slots_));
     }
     used_ = used;
+    // The mirrors are found again for the particles that have them (about
+    // one in ten), so that the first pass stores one int per particle
+    // instead of a 104-byte Mirrors for every particle.
     // Indices past the packed entry's room cannot be recorded: scan them.
     const bool recordable = n_total <= detail::kImageIndexMask;
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
