@@ -90,23 +90,15 @@ void BM_CellListBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_CellListBuild)->RangeMultiplier(4)->Range(1 << 12, 1 << 18)->Unit(benchmark::kMillisecond);
 
-// Slots per particle of the recorded pairs, as the symplectic scheme starts
-// them (about 21 pairs per particle here; the list grows when a step needs
-// more). The recording's cost grows with the slots: each particle's row is
-// written whole to memory at N >= 1e5.
-constexpr int kSlots = 28;
-
-// Pairs within the support of the block (a itself included), per pass.
+// Pairs within the support of the block (a itself included), per pass: a
+// recording counts them all, also when its pool was too small to hold them.
 double pairs_of(const Block& b, const WendlandC2<2>& k) {
-  double pairs = 0;
   NeighbourList<2> list;
-  list.reserve(b.ps.size(), 64);
   list.prepare(b.ps.size());
   pair_loop_recording<2>(
       b.cells, field_view(b.ps), k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {},
       Threading::serial, list);
-  for (std::size_t a = 0; a < b.ps.size(); ++a) pairs += list.count(a);
-  return pairs;
+  return static_cast<double>(list.pairs());
 }
 
 void rates(benchmark::State& state, const Block& b, double pairs) {
@@ -130,9 +122,7 @@ struct Setup {
       : b(make_block(state.range(0))),
         th(threading_for(static_cast<int>(state.range(1)))),
         out(b.ps.size()),
-        f(field_view(b.ps)) {
-    list.reserve(b.ps.size(), kSlots);
-  }
+        f(field_view(b.ps)) {}
   Setup(const Setup&) = delete;
   Setup& operator=(const Setup&) = delete;
 };

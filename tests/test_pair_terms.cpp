@@ -2,6 +2,7 @@
 // artificial (and laminar) viscosity never adds kinetic energy, Shepard of a
 // uniform lattice returns rho0, and the fast loop equals the reference loop.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <random>
@@ -228,8 +229,7 @@ TEST(PairTerms, NeighbourListReplayEqualsCellLoopBitwise) {
   ParticleSet<2> ps = cloud(13);
   CellList<2> cl = cells_for(ps);
   const WendlandC2<2> k{kH};
-  NeighbourList<2> list;
-  list.reserve(0, 4);  // too few slots: the first recording overflows
+  NeighbourList<2> list{2};  // 2 pairs per particle assumed: the first recording overflows
   for (int attempt = 0; attempt < 2; ++attempt) {
     list.prepare(ps.size());
     Result force;
@@ -238,7 +238,7 @@ TEST(PairTerms, NeighbourListReplayEqualsCellLoopBitwise) {
         cl, field_view(ps), k, kImproved, [&](std::size_t a, const Accumulator<2>& acc) { force.ax[a] = acc.a[0]; },
         Threading::openmp, list);
     if (attempt == 0) {
-      EXPECT_FALSE(list.valid()) << "4 slots cannot hold ~20 neighbours";
+      EXPECT_FALSE(list.valid()) << "a pool sized for 2 pairs per particle cannot hold ~20";
       continue;
     }
     ASSERT_TRUE(list.valid()) << "prepare() must grow the list after an overflow";
@@ -248,5 +248,43 @@ TEST(PairTerms, NeighbourListReplayEqualsCellLoopBitwise) {
         list, ps.size(), field_view(ps), TermList<2, Continuity<2>>{},
         [&](std::size_t a, const Accumulator<2>& acc) { replay[a] = acc.drho; }, Threading::openmp);
     EXPECT_EQ(replay, run(ps, &cl, k, TermList<2, Continuity<2>>{}, Threading::serial).drho);
+  }
+}
+
+TEST(PairTerms, NeighbourListRowsDoNotDependOnThreads) {
+  // The pool's pages go to whichever thread asks first, so where a row lies
+  // changes from run to run; what it holds must not: every particle's pairs,
+  // in the cell loop's order, with the same F, at 1 and 3 threads. Sized
+  // first for 2 pairs per particle, each list overflows once (the recording
+  // going on without room), then holds its ~11,000 pairs in pages of 256 pairs
+  // at 3 threads (about 13 rows), so many rows move to a fresh page part way
+  // (the copy that keeps a row whole).
+  ParticleSet<2> ps = cloud(17);
+  CellList<2> cl = cells_for(ps);
+  const WendlandC2<2> k{kH};
+  auto record = [&](int threads, NeighbourList<2>& list) {
+    omp_set_num_threads(threads);
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      list.prepare(ps.size());
+      pair_loop_recording<2>(
+          cl, field_view(ps), k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {},
+          Threading::openmp, list);
+    }
+  };
+  const int threads_before = max_threads();
+  NeighbourList<2> one{2}, three{2};
+  record(1, one);
+  record(3, three);
+  omp_set_num_threads(threads_before);
+  ASSERT_TRUE(one.valid()) << "the second recording must fit";
+  ASSERT_TRUE(three.valid()) << "the second recording must fit";
+  EXPECT_GT(three.pairs(), 10 * ps.size()) << "the cloud's particles have about 19 neighbours";
+  EXPECT_EQ(three.pairs(), one.pairs());
+  for (std::size_t a = 0; a < ps.size(); ++a) {
+    ASSERT_EQ(three.count(a), one.count(a)) << "particle " << a;
+    for (int j = 0; j < one.count(a); ++j) {
+      ASSERT_EQ(three.index(a)[j], one.index(a)[j]) << "particle " << a << ", pair " << j;
+      ASSERT_EQ(three.F(a)[j], one.F(a)[j]) << "particle " << a << ", pair " << j;
+    }
   }
 }

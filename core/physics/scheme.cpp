@@ -242,9 +242,11 @@ class ImprovedScheme final : public Scheme {
                    ArtificialViscosity<D>{s.scheme.beta_av, s.h(), s.scheme.eta2_over_h2 * s.h() * s.h()}}},
         corrected_{{PressureCorrected<D>{}, std::get<1>(momentum_.terms)}},
         corrects_(s.scheme.gradient_correction != GradientCorrection::none),
-        corrected_from_(corrected_from(s)) {
-    list_.reserve(0, 28);
-  }
+        corrected_from_(corrected_from(s)),
+        // The support's area in particle areas, pi (2h/dp)^2, is a little
+        // more than the pairs of a settled lattice (28 against 25 at h =
+        // 1.5 dp, 50 against 45 at 2 dp): the first step's recording fits.
+        list_(static_cast<int>(std::ceil(3.14159265358979 * 4.0 * s.particles.h_over_dp * s.particles.h_over_dp))) {}
   const char* name() const override { return name_; }
   const char* kernel_name() const override { return "wendland-c2"; }
   const char* integrator_name() const override { return SymplecticEuler::name; }
@@ -372,10 +374,9 @@ class ImprovedScheme final : public Scheme {
   TermList<D, PressureCorrected<D>, ArtificialViscosity<D>> corrected_;
   bool corrects_;
   double corrected_from_;
-  // Pairs of the force pass (or of the correction pass); 28 slots per
-  // particle hold the ~20 neighbours of water at rest at h = 1.5 dp with room
-  // for compression, and grow if a step needs more (at h = 2 dp, about 45
-  // neighbours, the first step falls back to the cell loop and grows them).
+  // Pairs of the force pass (or of the correction pass), replayed by the
+  // passes after it; sized from the kernel (the constructor), then from the
+  // pairs each recording found.
   NeighbourList<D> list_;
   // The step's wall images (walls.model = "ghosts").
   WallImages images_;
