@@ -6,6 +6,7 @@ add_custom_target(reefsph_version_file
   COMMENT "Recording the code version")
 
 add_library(reefsph_app STATIC
+  estimate.cpp
   run_driver.cpp
   scene_report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp

@@ -1,14 +1,16 @@
 /// \file reefsph.cpp
-/// The reefsph command line: run, check, scenes, show-scene.
+/// The reefsph command line: run, check, calibrate, scenes, show-scene.
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "apps/estimate.hpp"
 #include "apps/run_driver.hpp"
 #include "apps/scene_report.hpp"
 #include "core/run/simulation.hpp"
@@ -83,9 +85,29 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress line");
 
-  auto* check = app.add_subcommand("check", "Validate a scene; print resolved parameters and derived values");
+  auto* check = app.add_subcommand(
+      "check",
+      "Validate a scene; print resolved parameters, derived values and an estimate of the run's cost (particle-steps, "
+      "memory, wall time from this machine's calibration, and for wave scenes the wave's resolution and predicted "
+      "height loss)");
   check->add_option("SCENE", scene, "scene file or built-in scene name")->required();
   check->add_option("--set", sets, "override a scene key (KEY=VALUE)")->take_all();
+  check->add_option("--threads", threads, "threads the estimate is for (default: as `run`)")
+      ->check(CLI::PositiveNumber);
+
+  int calibration_steps = 200;
+  auto* calibrate_cmd = app.add_subcommand(
+      "calibrate",
+      "Measure this machine's particle-steps per second for every scheme (the reef tank at dp = 10 mm, h = 1.5 and "
+      "2 dp, 1 thread and --threads) and save them for `check`'s wall-time estimate (a few minutes)");
+  calibrate_cmd->add_option("--threads", threads, "threads of the multi-threaded measurement (default: as `run`)")
+      ->check(CLI::PositiveNumber);
+  calibrate_cmd
+      ->add_option("--steps", calibration_steps, "steps per timed stretch, three per measurement (default 200)")
+      ->check(CLI::PositiveNumber);
+  calibrate_cmd->add_option("--out", out,
+                            "calibration file (default: $REEFSPH_CALIBRATION, else "
+                            "$XDG_CONFIG_HOME/reefsph/calibration.json, else ~/.config/reefsph/calibration.json)");
 
   std::string tank_case = "A4", tank_scheme = "delta-plus";  // the reef-tank scene's own
   double tank_dp = 0.0, tank_duration = 0.0;
@@ -129,6 +151,24 @@ int main(int argc, char** argv) {
       std::cout << b->toml;
       return kSuccess;
     }
+    if (app.got_subcommand("calibrate")) {
+      const std::filesystem::path file = out.empty() ? calibration_path() : std::filesystem::path(out);
+      const auto cal = calibrate(threads, calibration_steps, std::cerr);
+      std::error_code ec;
+      if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
+      const auto tmp = std::filesystem::path(file.string() + ".tmp");
+      {
+        std::ofstream o(tmp);
+        o << cal.dump(2) << "\n";
+        if (!o) {
+          std::filesystem::remove(tmp, ec);
+          throw InputError(file.string() + ": cannot write the calibration there");
+        }
+      }
+      std::filesystem::rename(tmp, file);
+      std::cerr << "reefsph: calibration written to " << file.string() << "\n";
+      return kSuccess;
+    }
     const bool is_tank = app.got_subcommand("tank");
     if (is_tank) {
       // Exactly `reefsph run reef-tank --set ...`, then the figures.
@@ -145,10 +185,26 @@ int main(int argc, char** argv) {
       SerialDomain domain;
       Simulation sim(sc, domain, Threading::serial);
       // Every resolved parameter as TOML, then the derived values.
+      std::optional<nlohmann::json> cal;
+      if (std::ifstream in(calibration_path()); in) {
+        try {
+          cal = nlohmann::json::parse(in);
+          if (!cal->contains("rates")) cal.reset();
+        } catch (const nlohmann::json::exception&) {
+          cal.reset();
+        }
+      }
+      Estimate est = estimate(sim, threads, cal);
+      if (!cal && std::filesystem::exists(calibration_path()))
+        est.warnings.insert(est.warnings.begin(), calibration_path().string() +
+                                                      ": not a calibration (no \"rates\"): ignored; `reefsph "
+                                                      "calibrate` writes a new one");
       Report derived;
       derived.tables.emplace_back("derived", derived_values(sim));
+      derived.tables.emplace_back("estimate", std::move(est.report));
       std::cout << "# " << sc.source << ": valid\n";
       for (const auto& w : sim.warnings()) std::cout << "# warning: " << w << "\n";
+      for (const auto& w : est.warnings) std::cout << "# warning: " << w << "\n";
       std::cout << toml_text(scene_report(sc)) << "\n" << toml_text(derived);
       return kSuccess;
     }

@@ -3,6 +3,7 @@
 // mass exactly.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <toml++/toml.h>
 
 #include <array>
 #include <cstdio>
@@ -10,7 +11,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <toml++/toml.h>
 
 using namespace std::string_literals;
 
@@ -21,8 +21,8 @@ struct Result {
   std::string output;
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(REEFSPH_BINARY) + " " + args + " 2>&1";
+Result run_env(const std::string& env, const std::string& args) {
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + std::string(REEFSPH_BINARY) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
@@ -30,6 +30,8 @@ Result run(const std::string& args) {
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+Result run(const std::string& args) { return run_env("", args); }
 
 std::filesystem::path temp_dir(const std::string& name) {
   auto d = std::filesystem::temp_directory_path() / ("reefsph_cli_" + name + "_" + std::to_string(getpid()));
@@ -146,4 +148,47 @@ TEST(Cli, CheckPrintsTheResolvedSceneAsToml) {
   ASSERT_TRUE(t["walls"]["line"].is_array_of_tables());
   ASSERT_TRUE(t["gauges"]["point"].is_array_of_tables());
   EXPECT_EQ(t["gauges"]["point"][3]["name"].value<std::string>(), "W4");
+}
+
+TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
+  // The wall time is particle-steps times the calibrated cost per
+  // particle-step, linear in the pairs per particle (0.9 pi (2h/dp)^2)
+  // between the two kernels calibrated: exact at h = 2 dp, interpolated at
+  // 1.75 dp. The rates here are made up so that the arithmetic is known.
+  const auto dir = temp_dir("calibration");
+  const auto cal = dir / "calibration.json";
+  std::ofstream(cal) << R"({"date": "test", "cpu": "test", "rates": [
+      {"scheme": "delta-plus", "h_over_dp": 1.5, "threads": 1, "particle_steps_per_second": 2.0e6},
+      {"scheme": "delta-plus", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 1.0e6}]})";
+  auto estimate = [&](const std::string& sets) {
+    const Result r = run_env("REEFSPH_CALIBRATION=" + cal.string(), "check reef-tank --threads 1 " + sets);
+    EXPECT_EQ(r.code, 0) << r.output;
+    return std::pair{toml::parse(r.output), r.output};
+  };
+  {
+    auto [t, out] = estimate("");
+    const double ps = t["estimate"]["particle_steps"].value<double>().value();
+    EXPECT_EQ(ps, static_cast<double>(t["derived"]["particles"].value<long>().value()) *
+                      static_cast<double>(t["estimate"]["steps"].value<long>().value()));
+    EXPECT_NEAR(t["estimate"]["wall_seconds"].value<double>().value(), ps * 1.0e-6, 1e-9 * ps * 1.0e-6);
+    // Delta-plus at h = 2 dp loses 1.67% per wavelength at H/dp = 5.1
+    // (measured): 2.4 wavelengths to W6 keep 96% of the height, no warning.
+    EXPECT_GT(t["estimate"]["height_left_at_last_gauge"].value<double>().value(), 0.95);
+    EXPECT_EQ(out.find("of its height before the last gauge"), std::string::npos) << out;
+  }
+  {
+    auto [t, out] = estimate("--set particles.h_over_dp=1.75");
+    const double frac = (1.75 * 1.75 - 1.5 * 1.5) / (2.0 * 2.0 - 1.5 * 1.5);
+    const double ps = t["estimate"]["particle_steps"].value<double>().value();
+    const double want = ps * (0.5e-6 + frac * 0.5e-6);
+    EXPECT_NEAR(t["estimate"]["wall_seconds"].value<double>().value(), want, 1e-9 * want);
+  }
+  {
+    // The paper's improved scheme loses 10.1% per wavelength at this
+    // resolution: the check warns, and there is no rate for it.
+    auto [t, out] = estimate("--set scheme.name=improved --set particles.h_over_dp=1.5");
+    EXPECT_NE(out.find("of its height before the last gauge"), std::string::npos) << out;
+    EXPECT_NE(out.find("no rate for improved"), std::string::npos) << out;
+    EXPECT_FALSE(t["estimate"]["wall_seconds"].value<double>().has_value());
+  }
 }

@@ -1,0 +1,242 @@
+/// \file estimate.cpp
+#include "apps/estimate.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <numbers>
+#include <ostream>
+#include <sstream>
+
+#include "apps/scene_report.hpp"
+#include "core/particles/particles.hpp"
+#include "core/run/domain.hpp"
+#include "core/scene/scene.hpp"
+
+namespace reefsph {
+
+namespace {
+
+/// Pairs within the support of a particle of settled water, itself included:
+/// 0.9 of the support's area in particle areas (a square lattice holds 25 at
+/// h = 1.5 dp against pi 3^2 = 28.3, 45 at 2 dp against 50.3).
+double pairs_per_particle(double h_over_dp) { return 0.9 * std::numbers::pi * 4.0 * h_over_dp * h_over_dp; }
+
+std::string cpu_name() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  return "unknown";
+}
+
+std::string today() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+/// Seconds per particle-step of `scheme` at `threads` and the scene's kernel,
+/// from the calibration: linear in the pairs per particle between (and
+/// beyond) the two kernels measured. nullopt when the scheme is missing.
+/// `used_threads` says which thread count's entries were used.
+std::optional<double> cost_per_particle_step(const nlohmann::json& cal, const std::string& scheme, int threads,
+                                             double h_over_dp, int& used_threads) {
+  // The entries at the largest calibrated thread count not above `threads`.
+  used_threads = 0;
+  for (const auto& e : cal.at("rates"))
+    if (e.at("scheme") == scheme && e.at("threads").get<int>() <= threads)
+      used_threads = std::max(used_threads, e.at("threads").get<int>());
+  if (used_threads == 0) return std::nullopt;
+  std::vector<std::pair<double, double>> pts;  // (pairs per particle, seconds per particle-step)
+  for (const auto& e : cal.at("rates"))
+    if (e.at("scheme") == scheme && e.at("threads").get<int>() == used_threads)
+      pts.emplace_back(pairs_per_particle(e.at("h_over_dp").get<double>()),
+                       1.0 / e.at("particle_steps_per_second").get<double>());
+  if (pts.empty()) return std::nullopt;
+  std::sort(pts.begin(), pts.end());
+  const double p = pairs_per_particle(h_over_dp);
+  if (pts.size() == 1 || pts.front().first == pts.back().first) return pts.front().second * p / pts.front().first;
+  const auto& [p0, c0] = pts.front();
+  const auto& [p1, c1] = pts.back();
+  return std::max(c0 + (c1 - c0) * (p - p0) / (p1 - p0), 0.25 * c0);
+}
+
+}  // namespace
+
+std::filesystem::path calibration_path() {
+  if (const char* p = std::getenv("REEFSPH_CALIBRATION"); p && *p) return p;
+  if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x)
+    return std::filesystem::path(x) / "reefsph" / "calibration.json";
+  if (const char* h = std::getenv("HOME"); h && *h)
+    return std::filesystem::path(h) / ".config" / "reefsph" / "calibration.json";
+  return "reefsph-calibration.json";
+}
+
+nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
+  nlohmann::json cal;
+  cal["code_version"] = code_version();
+  cal["date"] = today();
+  cal["cpu"] = cpu_name();
+  cal["scene"] = "reef-tank (the built-in scene, dp = 10 mm)";
+  cal["steps"] = steps;
+  cal["rates"] = nlohmann::json::array();
+  std::vector<int> thread_counts{1};
+  if (threads > 1) thread_counts.push_back(threads);
+  for (const char* scheme : {"improved", "conventional", "delta-plus"})
+    for (const double h : {1.5, 2.0})
+      for (const int t : thread_counts) {
+        Config cfg = open_scene("reef-tank", {std::string("scheme.name=") + scheme,
+                                              "particles.h_over_dp=" + std::to_string(h), "settle.time=0.01"});
+        const Scene sc = read_scene(cfg);
+        omp_set_num_threads(t);
+        SerialDomain domain;
+        Simulation sim(sc, domain, Threading::openmp);
+        for (int i = 0; i < 10; ++i) sim.step();  // the neighbour list and image slots sized
+        // The median of three timed stretches: one stretch slowed by another
+        // job on the machine does not set the rate.
+        std::array<double, 3> rates{};
+        const double n = static_cast<double>(sim.global_particles());
+        for (double& rate : rates) {
+          const auto t0 = std::chrono::steady_clock::now();
+          for (int i = 0; i < steps; ++i) sim.step();
+          rate = n * steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
+        std::sort(rates.begin(), rates.end());
+        const double rate = rates[1];
+        log << "reefsph: calibrate: " << scheme << ", h = " << h << " dp, " << t << " thread(s): " << rate / 1e6
+            << " M particle-steps/s\n";
+        cal["particles"] = static_cast<long>(n);
+        cal["rates"].push_back(
+            {{"scheme", scheme}, {"h_over_dp", h}, {"threads", t}, {"particle_steps_per_second", rate}});
+      }
+  omp_set_num_threads(threads);
+  return cal;
+}
+
+std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_over_dp, double wave_height_over_dp) {
+  // Flat-bed flumes with the CI flume's wave (K depth = 1.0, H/L = 0.046):
+  // over ten wavelengths where a long flume was run, over one otherwise.
+  static const struct {
+    const char* scheme;
+    double h_over_dp, H_over_dp, loss;
+    const char* source;
+  } table[] = {
+      {"delta-plus", 2.0, 5.1, 0.0167, "long flume, 10 wavelengths (perf/waves.md)"},
+      {"delta-plus", 2.0, 8.0, 0.041, "CI flume, 1 wavelength (perf/waves.md)"},
+      {"delta-plus", 2.0, 10.0, 0.026, "CI flume, 1 wavelength (perf/waves.md)"},
+      {"delta-plus", 1.5, 5.0, 0.055, "CI flume, 1 wavelength (perf/waves.md)"},
+      {"delta-plus", 1.5, 8.0, 0.043, "CI flume, 1 wavelength (perf/README.md)"},
+      {"improved", 1.5, 5.1, 0.101, "long flume, 10 wavelengths (perf/waves.md)"},
+      {"improved", 1.5, 8.0, 0.132, "CI flume, 1 wavelength (perf/README.md)"},
+      {"improved", 1.25, 8.0, 0.21, "CI flume, 1 wavelength (perf/README.md)"},
+      {"conventional", 1.5, 8.0, 0.218, "CI flume, 1 wavelength (perf/README.md)"},
+      {"conventional", 1.25, 8.0, 0.12, "CI flume, 1 wavelength (perf/README.md)"},
+  };
+  std::optional<MeasuredLoss> best;
+  double best_d = 0.0;
+  for (const auto& e : table) {
+    if (scheme != e.scheme || std::abs(e.h_over_dp - h_over_dp) > 0.05) continue;
+    const double d = std::abs(std::log(e.H_over_dp / wave_height_over_dp));
+    if (!best || d < best_d) {
+      best = MeasuredLoss{e.loss, e.H_over_dp, e.source};
+      best_d = d;
+    }
+  }
+  // Nothing within a factor of two of the resolution is not a prediction.
+  if (best && best_d > std::log(2.0)) return std::nullopt;
+  return best;
+}
+
+Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::json>& calibration) {
+  const Scene& s = sim.scene();
+  Estimate e;
+  auto add = [&](const char* k, Value v) { e.report.values.emplace_back(k, std::move(v)); };
+  const double n = static_cast<double>(sim.global_particles());
+  const long steps = s.settle_steps() + s.steps();
+  const double particle_steps = n * static_cast<double>(steps);
+  add("steps", steps);
+  add("particle_steps", particle_steps);
+  // Peak resident memory: the process (13 MB), the particle columns and
+  // cells (Simulation::memory_bytes), the recorded pairs of the symplectic
+  // schemes (12 bytes each and a row start per particle), the wall images,
+  // and 50 bytes per particle of output and scratch buffers (what is left of
+  // the peak after the rest, in the three runs measured). Measured with
+  // /usr/bin/time at 287,714 particles (perf/speed.md): improved 198.4 MB
+  // (this model 198.7), delta-plus 268.9 (271.4), conventional 109.5 (107.4).
+  const bool records_pairs = s.scheme.name != SchemeKind::conventional;
+  const double pairs = pairs_per_particle(s.particles.h_over_dp);
+  double bytes = 13e6 + static_cast<double>(sim.memory_bytes()) + 50.0 * n;
+  if (records_pairs) bytes += n * (12.0 * pairs + 12.0);
+  if (s.walls.model == WallModel::ghosts) bytes += n * 25.0;
+  add("memory_bytes", static_cast<long>(bytes));
+  add("threads", static_cast<long>(threads));
+  const std::string scheme = name_of(s.scheme.name);
+  if (!calibration) {
+    e.warnings.push_back("no calibration at " + calibration_path().string() +
+                         ": `reefsph calibrate` measures this machine (a few minutes) so that check can predict the "
+                         "wall time");
+  } else {
+    int used = 0;
+    const auto cost = cost_per_particle_step(*calibration, scheme, threads, s.particles.h_over_dp, used);
+    if (!cost) {
+      e.warnings.push_back("the calibration has no rate for " + scheme + " at " + std::to_string(threads) +
+                           " thread(s) or fewer: run `reefsph calibrate` again");
+    } else {
+      add("particle_steps_per_second", 1.0 / *cost);
+      add("wall_seconds", particle_steps * *cost);
+      add("wall_hours", particle_steps * *cost / 3600.0);
+      add("calibration", calibration_path().string() + " (" + calibration->value("date", std::string("?")) + ", " +
+                             calibration->value("cpu", std::string("?")) + ", " + std::to_string(used) + " thread(s))");
+      if (used < threads)
+        e.warnings.push_back("the calibration's rates are for " + std::to_string(used) + " thread(s), not " +
+                             std::to_string(threads) + ": the wall time is overestimated");
+    }
+  }
+  if (sim.has_wave_maker()) {
+    const double L = 2.0 * std::numbers::pi / sim.wave_maker().wave_number();
+    const double H_dp = s.wave.height / s.particles.dp;
+    add("wave_height_over_dp", H_dp);
+    add("particles_per_wavelength", L / s.particles.dp);
+    double last = -std::numeric_limits<double>::infinity();
+    for (const auto& g : s.gauges.points)
+      if (!g.on_paddle) last = std::max(last, g.x);
+    const double x0 = sim.wave_maker().timing().paddle_x;
+    if (std::isfinite(last) && last > x0) {
+      const double travel = (last - x0) / L;
+      add("wavelengths_to_last_gauge", travel);
+      if (const auto m = measured_loss(scheme, s.particles.h_over_dp, H_dp)) {
+        const double left = std::pow(1.0 - m->loss_per_wavelength, travel);
+        add("measured_loss_per_wavelength", m->loss_per_wavelength);
+        add("measured_at_wave_height_over_dp", m->wave_height_over_dp);
+        add("measured_in", std::string(m->source));
+        add("height_left_at_last_gauge", left);
+        if (left < 0.95) {
+          std::ostringstream w;
+          w << "the wave is predicted to lose " << std::lround(100.0 * (1.0 - left)) << "% of its height before the "
+            << "last gauge (" << travel << " wavelengths at " << 100.0 * m->loss_per_wavelength << "% per "
+            << "wavelength, measured with " << scheme << " at h = " << s.particles.h_over_dp
+            << " dp, H/dp = " << m->wave_height_over_dp << ")";
+          e.warnings.push_back(w.str());
+        }
+      } else {
+        e.warnings.push_back(
+            "no measured wave height loss for " + scheme + " at h = " + std::to_string(s.particles.h_over_dp) +
+            " dp near H/dp = " + std::to_string(H_dp) + ": the loss before the last gauge is not predicted");
+      }
+    }
+  }
+  return e;
+}
+
+}  // namespace reefsph
