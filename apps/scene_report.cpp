@@ -44,6 +44,7 @@ Report derived_values(Simulation& sim) {
   add("h", s.h());
   add("kernel_support", sim.scheme().support());
   add("c0", s.fluid.c0);
+  if (s.fluid.c0_auto) add("c0_basis", s.fluid.c0_basis);
   add("dt", sim.dt());
   add("steps", s.steps());
   add("wall_layer_width", wl.d);

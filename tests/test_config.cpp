@@ -2,10 +2,13 @@
 // value; overrides apply; built-in scenes are valid.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "core/scene/scene.hpp"
+#include "core/waves/waves.hpp"
 
 using namespace reefsph;
 
@@ -213,4 +216,31 @@ TEST(SceneReport, ValuesPrintInTheirShortestExactForm) {
   EXPECT_EQ(toml_text(Value(std::string("a \"b\""))), "\"a \\\"b\\\"\"");
   EXPECT_EQ(toml_text(Value(std::vector<Vec2>{Vec2(0.0, 0.5), Vec2(1.0, 0.0)})), "[[0.0, 0.5], [1.0, 0.0]]");
   EXPECT_EQ(toml::parse("v = " + toml_text(Value(0.1 + 0.2)))["v"].value<double>(), 0.1 + 0.2);
+}
+
+TEST(Config, AutoSoundSpeedIsTenTimesTheFastestFlow) {
+  // Without a wave maker: 10 sqrt(2 g H) over the water's height (0.1 m in
+  // kMinimal), the speed of water falling through it, so that (U/c0)^2, the
+  // density variation of weak compressibility, is 1%.
+  Config c = Config::from_string(kMinimal, "my.toml");
+  c.set("fluid.c0=auto");
+  const Scene s = read_scene(c);
+  EXPECT_TRUE(s.fluid.c0_auto);
+  EXPECT_DOUBLE_EQ(s.fluid.c0, 10.0 * std::sqrt(2.0 * 9.81 * 0.1));
+  EXPECT_NE(s.fluid.c0_basis.find("sqrt(2 g H)"), std::string::npos) << s.fluid.c0_basis;
+  // With the wave maker: 10 times the linear celerity omega / K of the reef
+  // tank's wave (A4, T = 2 s, 0.35 m deep: L = 3.48 m, c = 1.74 m/s; its
+  // orbital speed at the crest, H omega / (2 tanh(K d)), is 0.16 m/s).
+  Config r = open_scene("reef-tank", {"fluid.c0=auto"});
+  const Scene t = read_scene(r);
+  const double omega = 2.0 * std::numbers::pi / t.wave.period;
+  EXPECT_DOUBLE_EQ(t.fluid.c0, 10.0 * omega / wave_number(omega, t.wave.depth, t.fluid.g));
+  EXPECT_NEAR(t.fluid.c0, 17.4, 0.1);
+  // The paper's cases keep the numbers their scenes give.
+  Config paper = open_scene("reef-tank", {});
+  EXPECT_EQ(read_scene(paper).fluid.c0, 20.0);
+  // Any other string is bad input naming the key.
+  const std::string e = error_of(kMinimal, {"fluid.c0=fast"});
+  EXPECT_NE(e.find("fluid.c0"), std::string::npos) << e;
+  EXPECT_NE(e.find("a number or \"auto\""), std::string::npos) << e;
 }

@@ -65,6 +65,16 @@ double Section::real(const std::string& key, std::optional<double> def, Range ra
   return v;
 }
 
+std::optional<double> Section::real_or_auto(const std::string& key, std::optional<double> def, Range range) {
+  const toml::node* n = node(key);
+  if (n && n->is_string()) {
+    cfg_.mark_used(full(key));
+    if (n->as_string()->get() != "auto") fail(key, "expected a number or \"auto\"");
+    return std::nullopt;
+  }
+  return real(key, def, range);
+}
+
 long Section::integer(const std::string& key, std::optional<long> def, Range range) {
   const toml::node* n = node(key);
   cfg_.mark_used(full(key));

@@ -55,6 +55,8 @@ class Section {
   const std::string& path() const { return path_; }
 
   double real(const std::string& key, std::optional<double> def, Range range = {});
+  /// A number, or the string "auto" (nullopt: the caller derives it).
+  std::optional<double> real_or_auto(const std::string& key, std::optional<double> def, Range range = {});
   long integer(const std::string& key, std::optional<long> def, Range range = {});
   bool boolean(const std::string& key, std::optional<bool> def);
   std::string text(const std::string& key, std::optional<std::string> def,

@@ -133,6 +133,24 @@ Key<S> number(std::string name, double S::*m, Default<double, S> def, Range rang
   return k;
 }
 
+/// A number that the scene may also give as "auto": `is_auto` is then set
+/// and the scene reader derives the value (it reports the derived number).
+template <class S>
+Key<S> number_or_auto(std::string name, double S::*m, bool S::*is_auto, Default<double, S> def, Range range,
+                      std::string unit, std::string help) {
+  Key<S> k{
+      {name, "number or `\"auto\"`", std::move(unit), keys_detail::default_text(def), range.text(), std::move(help)},
+      {},
+      {}};
+  k.read = [=](Section& s, S& p) {
+    const auto v = s.real_or_auto(name, def.resolve(p, p.*m), range);
+    p.*is_auto = !v;
+    p.*m = v ? *v : 0.0;
+  };
+  k.value = [m](const S& p) { return Value(p.*m); };
+  return k;
+}
+
 template <class S>
 Key<S> integer(std::string name, long S::*m, Default<long, S> def, Range range, std::string help) {
   Key<S> k{{name, "integer", "", keys_detail::default_text(def), range.text(), std::move(help)}, {}, {}};

@@ -8,6 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "core/waves/waves.hpp"
 
 namespace reefsph {
 
@@ -51,8 +56,12 @@ const std::vector<Key<FluidParams>>& FluidParams::keys() {
   using P = FluidParams;
   static const std::vector<Key<P>> k{
       number<P>("rho0", &P::rho0, 1000.0, kPositive, "kg/m^3", "reference density, eq. (10)"),
-      number<P>("c0", &P::c0, 50.0, kPositive, "m/s",
-                "numerical speed of sound, eq. (10); also sets the wall stiffness (13)"),
+      number_or_auto<P>("c0", &P::c0, &P::c0_auto, 50.0, kPositive, "m/s",
+                        "numerical speed of sound, eq. (10); also sets the wall stiffness (13). `\"auto\"`: ten "
+                        "times the largest flow speed the scene can expect, so that the density varies by about 1% "
+                        "((U/c0)^2): with a wave maker the larger of the linear celerity and the orbital speed at "
+                        "the crest, H omega / (2 tanh(K d)); otherwise sqrt(2 g H) over the water's height H (a dam "
+                        "break's front); `reefsph check` prints the value and its basis"),
       number<P>("g", &P::g, 9.81, kNonNegative, "m/s^2", "gravity, acting along -y"),
   };
   return k;
@@ -341,6 +350,38 @@ long Scene::steps() const { return static_cast<long>(std::ceil(time.end / dt() -
 
 long Scene::settle_steps() const { return settle.enabled ? std::lround(settle.time / dt()) : 0L; }
 
+namespace {
+/// fluid.c0 = "auto" (FluidParams::keys() says what it is).
+void resolve_auto_c0(Scene& sc) {
+  std::ostringstream basis;
+  double U = 0.0;
+  if (sc.wave.enabled) {
+    const double omega = 2.0 * std::numbers::pi / sc.wave.period;
+    const double K = wave_number(omega, sc.wave.depth, sc.fluid.g);
+    const double celerity = omega / K;
+    const double orbital = 0.5 * sc.wave.height * omega / std::tanh(K * sc.wave.depth);
+    U = std::max(celerity, orbital);
+    basis << "10 x " << (celerity >= orbital ? "the linear celerity " : "the orbital speed at the crest ") << U
+          << " m/s (T = " << sc.wave.period << " s, depth " << sc.wave.depth << " m, H = " << sc.wave.height << " m)";
+  } else {
+    double H = 0.0;
+    for (const auto& w : sc.water) {
+      double bottom = std::numeric_limits<double>::infinity();
+      for (const auto& q : w.polygon) bottom = std::min(bottom, q.y());
+      H = std::max(H, w.surface - bottom);
+    }
+    U = std::sqrt(2.0 * sc.fluid.g * H);
+    basis << "10 x sqrt(2 g H) = 10 x " << U << " m/s (H = " << H << " m, the water's height)";
+  }
+  if (!(U > 0.0))
+    throw InputError(sc.source +
+                     ": fluid.c0 = \"auto\" finds no flow speed in this scene (no wave and no "
+                     "water height): give c0 as a number");
+  sc.fluid.c0 = 10.0 * U;
+  sc.fluid.c0_basis = basis.str();
+}
+}  // namespace
+
 Scene read_scene(Config& cfg) {
   Section root = cfg.root();
   Scene sc;
@@ -371,12 +412,14 @@ Scene read_scene(Config& cfg) {
                   "\"antuono\" needs a symplectic scheme (\"improved\" or \"delta-plus\"); \"conventional\" takes "
                   "\"molteni\" or \"fourtakas\"");
     if (sc.scheme.gradient_correction != GradientCorrection::none)
-      scheme.fail("gradient_correction", "needs a symplectic scheme (\"improved\" or \"delta-plus\"), not "
-                                         "\"conventional\"");
+      scheme.fail("gradient_correction",
+                  "needs a symplectic scheme (\"improved\" or \"delta-plus\"), not "
+                  "\"conventional\"");
   }
   if (sc.scheme.gradient_correction == GradientCorrection::surface && !(sc.scheme.gradient_correction_depth > 0.0))
-    scheme.fail("gradient_correction_depth", "must be > 0 with gradient_correction = \"surface\" (the depth below "
-                                             "the still-water level that is corrected, m)");
+    scheme.fail("gradient_correction_depth",
+                "must be > 0 with gradient_correction = \"surface\" (the depth below "
+                "the still-water level that is corrected, m)");
   Section walls = root.table("walls");
   sc.walls.model = sc.scheme.name == SchemeKind::delta_plus ? WallModel::ghosts : WallModel::layer;
   read_keys(walls, sc.walls, WallParams::keys());
@@ -419,6 +462,7 @@ Scene read_scene(Config& cfg) {
   sc.gauges.interval = sc.time.end / 1000.0;
   sc.gauges.still_level = sc.water.front().surface;
   read_gauges(root.table("gauges"), sc.gauges, sc.wave.enabled);
+  if (sc.fluid.c0_auto) resolve_auto_c0(sc);
   Section run = root.table("run");
   read_keys(run, sc.run, RunParams::keys());
   Section parallel = root.table("parallel");

@@ -35,9 +35,11 @@ struct OutputParams {
 
 /// [fluid]
 struct FluidParams {
-  double rho0 = 0.0;  // reference density, kg/m^3
-  double c0 = 0.0;    // numerical speed of sound, m/s
-  double g = 0.0;     // gravity, m/s^2, acting along -y
+  double rho0 = 0.0;     // reference density, kg/m^3
+  double c0 = 0.0;       // numerical speed of sound, m/s
+  bool c0_auto = false;  // c0 = "auto": derived from the scene (c0_basis says how)
+  std::string c0_basis;  // empty unless c0_auto
+  double g = 0.0;        // gravity, m/s^2, acting along -y
   static const std::vector<Key<FluidParams>>& keys();
 };
 
