@@ -13,20 +13,25 @@ target_compile_definitions(reefsph_testing INTERFACE
 # CTest under LABEL (`ctest -L` takes a regular expression):
 #   unit          seconds each (`ctest -L unit`: well under a minute)
 #   physics       regressions that run a scene for simulated seconds
-#   physics-slow  the same, over a minute each on two cores (`-LE slow`
+#   physics-slow  the same, over a minute each (`-LE slow`
 #                 leaves them out, `-L physics` includes them)
 #   mpi           runs under mpirun and their bitwise comparison
 # One label per program: gtest_discover_tests cannot pass a list of labels.
-# The physics runs thread over every core (two on the project's machines):
-# they claim two processors, so that `ctest -j N` does not oversubscribe.
+# The physics runs take one thread each (OMP_NUM_THREADS=1) and claim one
+# processor, so that the test preset's two jobs run two of them at once: on
+# two cores that finishes the suite sooner than one run on two threads at a
+# time, since these small scenes gain only 1.2-1.4 times from a second thread
+# (the flumes: 220 and 143 s on two threads one at a time, 260 and 202 s on
+# one thread side by side). Results do not depend on the thread count; the
+# unit and MPI tests check that.
 function(reefsph_test name label)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE reefsph_testing)
-  set(processors 1)
+  set(env "")
   if(label MATCHES "^physics")
-    set(processors 2)
+    set(env ENVIRONMENT OMP_NUM_THREADS=1)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${label} PROCESSORS ${processors})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${label} PROCESSORS 1 ${env})
 endfunction()
 
 reefsph_test(test_kernels unit)
@@ -50,14 +55,19 @@ reefsph_test(test_dam_break physics)
 reefsph_test(test_reef_tank physics-slow)
 
 # The flat-bed flume, run once per scheme through the command line (CTest
-# fixtures, a few minutes each); test_flat_flume reads their waves.json.
+# fixtures, a few minutes each); test_flat_flume reads their waves.json. The
+# paper's schemes at the scene's H/dp = 8 and h = 1.5 dp; delta-plus, the
+# wave scenes' scheme, at their h = 2 dp and H/dp = 5.1 (dp = 7.78 mm, 18 rows
+# over the depth), where it costs a quarter as much and the paper's schemes
+# lose 15% or more per wavelength.
 set(FLUME_RUNS "${CMAKE_CURRENT_BINARY_DIR}/flat-flume")
-foreach(scheme improved conventional)
+set(FLUME_SETS_delta-plus --set particles.dp=0.0077777 --set particles.h_over_dp=2.0)
+foreach(scheme improved conventional delta-plus)
   add_test(NAME flat_flume_${scheme}
            COMMAND reefsph run "${CMAKE_CURRENT_SOURCE_DIR}/scenes/flat-flume.toml"
-                   --set scheme.name=${scheme} --out "${FLUME_RUNS}/${scheme}" --quiet)
+                   --set scheme.name=${scheme} ${FLUME_SETS_${scheme}} --threads 1 --out "${FLUME_RUNS}/${scheme}" --quiet)
   set_tests_properties(flat_flume_${scheme} PROPERTIES FIXTURES_SETUP flat_flume TIMEOUT 900 LABELS physics-slow
-                                                     PROCESSORS 2)
+                                                     PROCESSORS 1)
 endforeach()
 add_executable(test_flat_flume test_flat_flume.cpp)
 target_link_libraries(test_flat_flume PRIVATE reefsph_testing nlohmann_json::nlohmann_json)
@@ -66,14 +76,15 @@ gtest_discover_tests(test_flat_flume DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 
                      LABELS physics-slow)
 
 # The standing wave's free decay with the wave scheme, six periods at
-# H/dp = 8 (a CTest fixture, about two minutes on two cores);
+# H/dp = 8 (a CTest fixture, about two minutes on one core);
 # test_standing_wave reads its gauges.
 set(STANDING_WAVE_RUNS "${CMAKE_CURRENT_BINARY_DIR}/standing-wave")
 add_test(NAME standing_wave_delta-plus
          COMMAND reefsph run "${PROJECT_SOURCE_DIR}/perf/scenes/standing-wave.toml" --set scheme.name=delta-plus
-                 --set particles.h_over_dp=2.0 --set time.end=5.1 --out "${STANDING_WAVE_RUNS}/delta-plus" --quiet)
+                 --set particles.h_over_dp=2.0 --set time.end=5.1 --threads 1 --out "${STANDING_WAVE_RUNS}/delta-plus"
+                 --quiet)
 set_tests_properties(standing_wave_delta-plus PROPERTIES FIXTURES_SETUP standing_wave TIMEOUT 900
-                                                         LABELS physics-slow PROCESSORS 2)
+                                                         LABELS physics-slow PROCESSORS 1)
 add_executable(test_standing_wave test_standing_wave.cpp)
 target_link_libraries(test_standing_wave PRIVATE reefsph_testing)
 target_compile_definitions(test_standing_wave PRIVATE REEFSPH_STANDING_WAVE_RUNS="${STANDING_WAVE_RUNS}")
@@ -110,16 +121,17 @@ foreach(scene dam-break reef-tank dam-break-delta-plus)
   endif()
   add_test(NAME mpi_${scene}_serial
            COMMAND reefsph run ${builtin} ${MPI_SETS_${scene}} --threads 1 --out "${MPI_RUNS}/${scene}/serial" --quiet)
-  set_tests_properties(mpi_${scene}_serial PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 LABELS mpi)
+  set_tests_properties(mpi_${scene}_serial PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 LABELS mpi PROCESSORS 1)
   foreach(ranks 1 2 3 4)
     foreach(threads 1 2)
       set(name mpi_${scene}_np${ranks}_t${threads})
+      math(EXPR processors "${ranks} * ${threads}")
       add_test(NAME ${name}
                COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe
                        $<TARGET_FILE:reefsph> run ${builtin} ${MPI_SETS_${scene}} --threads ${threads}
                        --out "${MPI_RUNS}/${scene}/np${ranks}_t${threads}" --quiet)
       set_tests_properties(${name} PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}" TIMEOUT 300
-                                              PROCESSORS ${ranks} LABELS mpi)
+                                              PROCESSORS ${processors} LABELS mpi)
     endforeach()
   endforeach()
 endforeach()

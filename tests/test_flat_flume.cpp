@@ -8,6 +8,11 @@
 // 0.0389 m (-2.7%, waves scattered from 0.036 to 0.042 m), loss 21.7%;
 // damping zone Kr = 0.007. With the paper's h = 1.25 dp neither the 5% at W2
 // nor the ordering of the schemes holds (W2 -9.5%, losses 21% and 12%).
+// Delta-plus (the wave scenes' scheme, h = 2 dp) runs the same scene at
+// H/dp = 5.1 (dp = 7.78 mm); measured on 2026-12-15: W2 0.0402 m (+0.5%),
+// loss W2 -> G2 2.7%, Kr 0.033, period at W2 0.853 s. Over ten wavelengths
+// of a long flume at this H/dp it loses 1.67% per wavelength and the paper's
+// improved scheme 10.1% (perf/waves.md, "Long flume").
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -83,4 +88,33 @@ TEST(FlatFlume, WavePeriodIsThePaddles) {
     for (const std::string g : {"W2", "G1"})
       EXPECT_NEAR(mean(w, g, "mean_period", 3) / period, 1.0, 0.02) << scheme << " " << g;
   }
+}
+
+TEST(FlatFlume, DeltaPlusGeneratesTargetHeightAtW2) {
+  // The wave-accuracy issue's bound for the incident wave of the reef tank
+  // (W2 within 3% of the target), here at H/dp = 5.1; measured +0.5%.
+  const auto w = waves("delta-plus");
+  const double target = w.at("target").at("height").get<double>();
+  const double h_w2 = mean(w, "W2", "mean_height", 3);
+  RecordProperty("W2_over_target", std::to_string(h_w2 / target));
+  EXPECT_NEAR(h_w2 / target, 1.0, 0.03);
+  EXPECT_NEAR(mean(w, "W2", "mean_period", 3) / w.at("target").at("period").get<double>(), 1.0, 0.02);
+}
+
+TEST(FlatFlume, DeltaPlusKeepsTheWaveOverAWavelength) {
+  // Loss W2 -> G2 at H/dp = 5.1: measured 2.7% here and 1.67% per
+  // wavelength fitted over ten wavelengths; the paper's improved scheme
+  // loses 15% over this wavelength at H/dp = 5 (perf/waves.md). One
+  // wavelength and two waves at G2 read the loss to about +-3% (the piston's
+  // free second harmonic beats over about one wavelength, and the reflection,
+  // Kr 0.03, moves heights by 3% along the flume), so the bound is 6%: a
+  // regression to a third of the paper's loss fails it, the scatter does not.
+  const auto w = waves("delta-plus");
+  const double loss = 1.0 - mean(w, "G2", "mean_height", 2) / mean(w, "W2", "mean_height", 3);
+  RecordProperty("loss_per_wavelength_delta_plus", std::to_string(loss));
+  EXPECT_LT(loss, 0.06);
+  EXPECT_GT(loss, -0.03) << "a progressive wave cannot grow along a flat bed beyond the reading's scatter";
+  const auto& r = w.at("reflection");
+  ASSERT_TRUE(r.contains("coefficient")) << r.dump();
+  EXPECT_LT(r.at("coefficient").get<double>(), 0.05);
 }
