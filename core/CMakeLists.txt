@@ -22,6 +22,7 @@ add_library(reefsph_core STATIC
   scene/keys.cpp
   scene/report.cpp
   scene/scene.cpp
+  scene/validate.cpp
   scene/scheme_keys.cpp
   waves/analysis.cpp
   waves/gauges.cpp

@@ -192,3 +192,31 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
     EXPECT_FALSE(t["estimate"]["wall_seconds"].value<double>().has_value());
   }
 }
+
+TEST(Cli, BadSceneCorpusExitsTwoAndSaysWhy) {
+  // tests/bad-scenes: one mistake per file (empty, binary, not UTF-8, not
+  // TOML, missing, negative, NaN, infinite, huge and mistyped values, unknown
+  // keys, polygons that cross themselves or lie outside the walls, a paddle
+  // that is not vertical, gauges off the flume, more particles than the
+  // machine holds, ...), and beside each NAME.toml a NAME.expect holding part
+  // of the message it must produce. Every one must exit 2 with a message
+  // naming the file, and leave no output folder behind.
+  const auto corpus = std::filesystem::path(REEFSPH_SOURCE_DIR) / "tests" / "bad-scenes";
+  const auto dir = temp_dir("corpus");
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(corpus)) {
+    if (e.path().extension() != ".toml") continue;
+    ++files;
+    const std::string name = e.path().stem().string();
+    std::ifstream ex(std::filesystem::path(e.path()).replace_extension(".expect"));
+    std::string expect;
+    ASSERT_TRUE(std::getline(ex, expect)) << name << ": no .expect beside it";
+    const auto out = dir / name;
+    const Result r = run("run '" + e.path().string() + "' --quiet --threads 1 --out '" + out.string() + "'");
+    EXPECT_EQ(r.code, 2) << name << ": " << r.output;
+    EXPECT_NE(r.output.find(e.path().filename().string()), std::string::npos) << name << ": " << r.output;
+    EXPECT_NE(r.output.find(expect), std::string::npos) << name << ": expected '" << expect << "' in " << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << name << ": left an output folder";
+  }
+  EXPECT_GE(files, 30);
+}

@@ -468,6 +468,7 @@ Scene read_scene(Config& cfg) {
   Section parallel = root.table("parallel");
   read_keys(parallel, sc.parallel, ParallelParams::keys());
   cfg.check_all_used();
+  validate_scene(sc, root);
   return sc;
 }
 

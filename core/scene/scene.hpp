@@ -364,6 +364,9 @@ struct Scene {
 
 /// Read and validate every module; unknown keys are errors.
 Scene read_scene(Config& cfg);
+/// The checks read_scene makes once every section is read (validate.cpp):
+/// geometry, and a run's size against the machine; InputError on failure.
+void validate_scene(const Scene& sc, Section& root);
 
 /// Every resolved parameter of the scene, section by section (the tables'
 /// keys, in their order): what `reefsph check` prints and run.json records.
