@@ -244,3 +244,17 @@ TEST(Config, AutoSoundSpeedIsTenTimesTheFastestFlow) {
   EXPECT_NE(e.find("fluid.c0"), std::string::npos) << e;
   EXPECT_NE(e.find("a number or \"auto\""), std::string::npos) << e;
 }
+
+TEST(Config, ClosedPolygonIsNotSelfIntersecting) {
+  // Repeating the first point at the end closes a polygon; it must not read
+  // as an edge that meets the first one (tests/bad-scenes holds the polygon
+  // that does cross itself).
+  std::string text = kMinimal;
+  const std::string open = "[0.0, 0.1]]";
+  text.replace(text.find(open), open.size(), "[0.0, 0.1], [0.0, 0.0]]");
+  EXPECT_EQ(error_of(text), "");
+  std::string bow = kMinimal;
+  const std::string square = "[[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]]";
+  bow.replace(bow.find(square), square.size(), "[[0.0, 0.0], [0.1, 0.1], [0.1, 0.0], [0.0, 0.1]]");
+  EXPECT_NE(error_of(bow).find("crosses itself"), std::string::npos) << error_of(bow);
+}

@@ -88,7 +88,10 @@ void validate_scene(const Scene& sc, Section& root) {
   const bool walled = !sc.walls.lines.empty();
   double area = 0.0;
   for (std::size_t w = 0; w < sc.water.size(); ++w) {
-    const auto& p = sc.water[w].polygon;
+    // A polygon may repeat its first point at the end: that closes it, it
+    // is not an edge of its own.
+    std::vector<Vec2> p = sc.water[w].polygon;
+    if (p.size() > 3 && p.back() == p.front()) p.pop_back();
     for (std::size_t i = 0; i < p.size(); ++i)
       for (std::size_t j = i + 1; j < p.size(); ++j) {
         if (j == i + 1 || (i == 0 && j == p.size() - 1)) continue;  // neighbouring edges share a point
