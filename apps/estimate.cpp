@@ -8,12 +8,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <ctime>
 #include <fstream>
 #include <numbers>
 #include <ostream>
 #include <sstream>
 
+#include "apps/run_driver.hpp"
 #include "apps/scene_report.hpp"
 #include "core/particles/particles.hpp"
 #include "core/run/domain.hpp"
@@ -22,11 +22,6 @@
 namespace reefsph {
 
 namespace {
-
-/// Pairs within the support of a particle of settled water, itself included:
-/// 0.9 of the support's area in particle areas (a square lattice holds 25 at
-/// h = 1.5 dp against pi 3^2 = 28.3, 45 at 2 dp against 50.3).
-double pairs_per_particle(double h_over_dp) { return 0.9 * std::numbers::pi * 4.0 * h_over_dp * h_over_dp; }
 
 std::string cpu_name() {
   std::ifstream in("/proc/cpuinfo");
@@ -37,13 +32,6 @@ std::string cpu_name() {
       if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
     }
   return "unknown";
-}
-
-std::string today() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
 }
 
 /// Seconds per particle-step of `scheme` at `threads` and the scene's kernel,
@@ -86,7 +74,7 @@ std::filesystem::path calibration_path() {
 nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
   nlohmann::json cal;
   cal["code_version"] = code_version();
-  cal["date"] = today();
+  cal["date"] = utc_now();
   cal["cpu"] = cpu_name();
   cal["scene"] = "reef-tank (the built-in scene, dp = 10 mm)";
   cal["steps"] = steps;
@@ -168,17 +156,14 @@ Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::js
   add("steps", steps);
   add("particle_steps", particle_steps);
   // Peak resident memory: the process (13 MB), the particle columns and
-  // cells (Simulation::memory_bytes), the recorded pairs of the symplectic
-  // schemes (12 bytes each and a row start per particle), the wall images,
-  // and 50 bytes per particle of output and scratch buffers (what is left of
+  // cells (Simulation::memory_bytes), the recorded pairs and wall images
+  // (pair_and_image_bytes_per_particle), and 50 bytes per particle of output
+  // and scratch buffers (what is left of
   // the peak after the rest, in the three runs measured). Measured with
   // /usr/bin/time at 287,714 particles (perf/speed.md): improved 198.4 MB
   // (this model 198.7), delta-plus 268.9 (271.4), conventional 109.5 (107.4).
-  const bool records_pairs = s.scheme.name != SchemeKind::conventional;
-  const double pairs = pairs_per_particle(s.particles.h_over_dp);
-  double bytes = 13e6 + static_cast<double>(sim.memory_bytes()) + 50.0 * n;
-  if (records_pairs) bytes += n * (12.0 * pairs + 12.0);
-  if (s.walls.model == WallModel::ghosts) bytes += n * 25.0;
+  const double bytes =
+      13e6 + static_cast<double>(sim.memory_bytes()) + n * (50.0 + pair_and_image_bytes_per_particle(s));
   add("memory_bytes", static_cast<long>(bytes));
   add("threads", static_cast<long>(threads));
   const std::string scheme = name_of(s.scheme.name);

@@ -156,16 +156,11 @@ int main(int argc, char** argv) {
       const auto cal = calibrate(threads, calibration_steps, std::cerr);
       std::error_code ec;
       if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
-      const auto tmp = std::filesystem::path(file.string() + ".tmp");
-      {
-        std::ofstream o(tmp);
-        o << cal.dump(2) << "\n";
-        if (!o) {
-          std::filesystem::remove(tmp, ec);
-          throw InputError(file.string() + ": cannot write the calibration there");
-        }
+      try {
+        write_atomically(file, cal.dump(2) + "\n");
+      } catch (const std::runtime_error&) {
+        throw InputError(file.string() + ": cannot write the calibration there");
       }
-      std::filesystem::rename(tmp, file);
       std::cerr << "reefsph: calibration written to " << file.string() << "\n";
       return kSuccess;
     }

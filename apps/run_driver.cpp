@@ -20,10 +20,6 @@
 
 namespace reefsph {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   char buf[32];
@@ -31,16 +27,23 @@ std::string utc_now() {
   return buf;
 }
 
-/// Write through a temporary file and a rename: never a half-written file.
 void write_atomically(const std::filesystem::path& path, const std::string& text) {
   const auto tmp = path.string() + ".tmp";
   {
     std::ofstream o(tmp);
     o << text;
-    if (!o) throw std::runtime_error("cannot write " + tmp);
+    if (!o) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + tmp);
+    }
   }
   std::filesystem::rename(tmp, path);
 }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
 
 class DiagnosticsCsv {
  public:

@@ -22,6 +22,12 @@ struct RunOptions {
   std::string command_line;
 };
 
+/// The time now, UTC, as 2026-12-15T07:39:29Z.
+std::string utc_now();
+/// Write through a temporary file and a rename: never a half-written file
+/// (the temporary is removed when the write fails); std::runtime_error then.
+void write_atomically(const std::filesystem::path& path, const std::string& text);
+
 /// Run to scene.time.end on `domain` (every rank calls it); returns an
 /// ExitCode. Rank 0 writes the files, all ranks write snapshots.h5.
 int run_scene(const Scene& scene, const RunOptions& options, Domain& domain, const MpiSession& session);

@@ -368,6 +368,16 @@ Scene read_scene(Config& cfg);
 /// geometry, and a run's size against the machine; InputError on failure.
 void validate_scene(const Scene& sc, Section& root);
 
+/// Pairs within the kernel support of a particle of settled water, itself
+/// included: 0.9 of the support's area in particle areas (a square lattice
+/// holds 25 at h = 1.5 dp against pi 3^2 = 28.3, 45 at 2 dp against 50.3).
+double pairs_per_particle(double h_over_dp);
+/// Bytes per particle of what a scene's scheme and walls add to the
+/// particle columns: the recorded pairs of the symplectic schemes (12 bytes
+/// each and a row start) and the wall images (25). `reefsph check`'s memory
+/// estimate and the refusal of scenes past the machine's memory both use it.
+double pair_and_image_bytes_per_particle(const Scene& sc);
+
 /// Every resolved parameter of the scene, section by section (the tables'
 /// keys, in their order): what `reefsph check` prints and run.json records.
 Report scene_report(const Scene& s);

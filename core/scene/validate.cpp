@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 #include "core/scene/scene.hpp"
@@ -57,24 +58,24 @@ std::string num(double v) {
 }
 
 /// Bytes per particle at a run's peak: the particle columns, cells and
-/// buffers (380, the conventional scheme's measured peak), the recorded
-/// pairs of the symplectic schemes (12 bytes each, 0.9 pi (2h/dp)^2 of them)
-/// and the wall images (25). For the reef tank at 287,714 particles this
-/// gives 380, 697 and 960 bytes against the 381, 698 and 927 measured for
+/// buffers (380, the conventional scheme's measured peak), with the pairs
+/// and images on top. For the reef tank at 287,714 particles this gives
+/// 380, 697 and 960 bytes against the 381, 698 and 927 measured for
 /// conventional, improved (h = 1.5 dp) and delta-plus (h = 2 dp)
 /// (perf/speed.md). It bounds what a machine can run; `reefsph check`
 /// estimates a run's own peak more closely.
-double peak_bytes_per_particle(const Scene& sc) {
-  double b = 380.0;
-  if (sc.scheme.name != SchemeKind::conventional) {
-    const double k = 2.0 * sc.particles.h_over_dp;
-    b += 12.0 * (0.9 * 3.14159265358979 * k * k + 1.0);
-  }
+double peak_bytes_per_particle(const Scene& sc) { return 380.0 + pair_and_image_bytes_per_particle(sc); }
+
+}  // namespace
+
+double pairs_per_particle(double h_over_dp) { return 0.9 * std::numbers::pi * 4.0 * h_over_dp * h_over_dp; }
+
+double pair_and_image_bytes_per_particle(const Scene& sc) {
+  double b = 0.0;
+  if (sc.scheme.name != SchemeKind::conventional) b += 12.0 * (pairs_per_particle(sc.particles.h_over_dp) + 1.0);
   if (sc.walls.model == WallModel::ghosts) b += 25.0;
   return b;
 }
-
-}  // namespace
 
 void validate_scene(const Scene& sc, Section& root) {
   std::vector<Section> water = root.tables("water");
