@@ -7,8 +7,11 @@ add_custom_target(reefsph_version_file
 
 add_library(reefsph_app STATIC
   estimate.cpp
+  resume.cpp
   run_driver.cpp
+  run_outputs.cpp
   scene_report.cpp
+  stop_signals.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
 )
 add_dependencies(reefsph_app reefsph_version_file)

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "apps/estimate.hpp"
 #include "apps/run_driver.hpp"
@@ -60,7 +61,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(code_version()));
   app.footer(
-      "Exit codes: 0 success, 2 bad input, 3 run stopped by a detected instability, 1 other error.\n"
+      "Exit codes: 0 success, 2 bad input, 3 run stopped by a detected instability, 4 run stopped early with a\n"
+      "checkpoint (SIGINT/SIGTERM, --stop-after-steps, --max-wall-time; `reefsph resume DIR` continues it),\n"
+      "1 other error.\n"
       "Parallel runs: mpirun -np K reefsph run SCENE --threads T (slabs along x over K ranks, T OpenMP\n"
       "threads each; the same results as one process).\n"
       "Scene reference: docs/scenes.md");
@@ -84,6 +87,25 @@ int main(int argc, char** argv) {
                   "node's ranks)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress line");
+  bool force = false;
+  std::string resume_dir;
+  long stop_after_steps = 0;
+  double max_wall = 0.0;
+  // What a run and a resumed run share: how the invocation may end early.
+  auto add_limits = [&](CLI::App* cmd) {
+    cmd->add_option("--stop-after-steps", stop_after_steps,
+                    "stop after this many steps of this invocation (settling included), with a checkpoint (exit 4)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--max-wall-time", max_wall,
+                    "stop when this many wall-clock seconds have passed, with a checkpoint (exit 4): a batch job's "
+                    "time limit, less a margin for the checkpoint")
+        ->check(CLI::PositiveNumber);
+  };
+  run->add_flag("--force", force, "overwrite the output folder when it holds a previous run");
+  run->add_option("--resume", resume_dir,
+                  "continue the run in this folder from its latest checkpoint (SCENE and --set must resolve to the "
+                  "same parameters, but for a longer time.end)");
+  add_limits(run);
 
   auto* check = app.add_subcommand(
       "check",
@@ -128,6 +150,18 @@ int main(int argc, char** argv) {
   tank->add_option("--set", sets, "further scene overrides (KEY=VALUE)")->take_all();
   tank->add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
   tank->add_flag("--quiet", quiet, "no progress line");
+  tank->add_flag("--force", force, "overwrite the output folder when it holds a previous run");
+
+  auto* resume = app.add_subcommand(
+      "resume",
+      "Continue a run from the latest checkpoint in its folder, with its own scene and --set overrides (bitwise the "
+      "run it would have been; on any number of MPI ranks)");
+  resume->add_option("DIR", resume_dir, "the run's output folder")->required();
+  resume->add_option("--set", sets, "further overrides: time.end (a longer run), output.checkpoint_*, parallel.*")
+      ->take_all();
+  resume->add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  resume->add_flag("--quiet", quiet, "no progress line");
+  add_limits(resume);
 
   app.add_subcommand("scenes", "List the built-in scenes");
   auto* show = app.add_subcommand("show-scene", "Print a built-in scene as TOML");
@@ -174,8 +208,25 @@ int main(int argc, char** argv) {
       if (tank_duration > 0.0) sets.push_back("time.end=" + toml_text(Value(tank_duration)));
       if (out.empty()) out = "results/reef-tank-" + tank_case + "-" + tank_scheme;
     }
-    Config cfg = open_scene(scene, sets);
-    const Scene sc = read_scene(cfg);
+    // A resume reopens the run's own scene and overrides, then any new ones.
+    std::optional<ResumePoint> resume_point;
+    std::vector<std::string> all_sets = sets;
+    const bool is_resume = app.got_subcommand("resume") || !resume_dir.empty();
+    if (is_resume) {
+      if (!out.empty() && std::filesystem::path(out) != std::filesystem::path(resume_dir))
+        throw InputError("--out " + out + " and --resume " + resume_dir + ": a run resumes in its own folder");
+      out = resume_dir;
+      resume_point = load_resume_point(resume_dir);
+      if (app.got_subcommand("resume")) {
+        const auto& s = resume_point->meta.at("scene");
+        scene = s.at("argument").get<std::string>();
+        all_sets = s.at("sets").get<std::vector<std::string>>();
+        all_sets.insert(all_sets.end(), sets.begin(), sets.end());
+      }
+    }
+    Config cfg = open_scene(scene, all_sets);
+    Scene sc = read_scene(cfg);
+    if (resume_point) match_resume_point(sc, *resume_point, resume_dir);
     if (app.got_subcommand("check")) {
       SerialDomain domain;
       Simulation sim(sc, domain, Threading::serial);
@@ -207,6 +258,13 @@ int main(int argc, char** argv) {
     opt.out = out.empty() ? std::filesystem::path("results") / sc.name : std::filesystem::path(out);
     opt.threads = threads;
     opt.quiet = quiet;
+    opt.force = force;
+    opt.stop_after_steps = stop_after_steps;
+    opt.max_wall_seconds = max_wall;
+    // A scene file by its absolute path, so that `reefsph resume` finds it
+    // from any working folder; a built-in scene by its name.
+    opt.scene_argument = std::filesystem::is_regular_file(scene) ? std::filesystem::absolute(scene).string() : scene;
+    opt.sets = all_sets;
     for (int i = 0; i < argc; ++i) opt.command_line += (i ? " " : "") + std::string(argv[i]);
     omp_set_num_threads(threads);
     const auto domain = mpi->make_domain(sc);
@@ -215,7 +273,7 @@ int main(int argc, char** argv) {
       if (mpi->active()) std::cerr << " on " << domain->ranks() << " MPI rank(s) x " << threads << " thread(s)";
       std::cerr << "\n";
     }
-    const int rc = run_scene(sc, opt, *domain, *mpi);
+    const int rc = run_scene(sc, opt, *domain, *mpi, resume_point ? &*resume_point : nullptr);
     if (rc == kSuccess && !quiet && lead) std::cerr << "reefsph: results in " << opt.out.string() << "\n";
     if (rc != kSuccess || !is_tank || !lead) return rc;
     return make_tank_figures(opt.out, tank_case, tank_scheme);
@@ -228,6 +286,12 @@ int main(int argc, char** argv) {
     std::cerr << "reefsph: error" << (mpi->active() ? " on rank " + std::to_string(mpi->rank()) : std::string()) << ": "
               << e.what() << "\n";
     if (mpi->size() > 1) mpi->abort(kOtherError);
-    return kOtherError;
+    // After a failed write (a full disk) HDF5 may still hold a file whose
+    // close failed, and its exit handler would try again and crash: leave
+    // without the exit handlers, the streams flushed and MPI finalised.
+    std::cout.flush();
+    std::cerr.flush();
+    mpi.reset();
+    std::_Exit(kOtherError);
   }
 }

@@ -5,16 +5,23 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
+#include <span>
+#include <sstream>
 
+#include "apps/run_outputs.hpp"
 #include "apps/scene_report.hpp"
+#include "apps/stop_signals.hpp"
 #include "core/run/simulation.hpp"
 #include "core/waves/analysis.hpp"
+#include "parallel/checkpoint.hpp"
 #include "parallel/mpi_session.hpp"
 #include "parallel/snapshot_writer.hpp"
 
@@ -44,147 +51,42 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
 namespace {
 
 using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
 
-class DiagnosticsCsv {
- public:
-  explicit DiagnosticsCsv(const std::filesystem::path& path) : out_(path) {
-    if (!out_) throw std::runtime_error("cannot write " + path.string());
-    // The first ten columns are an interface users' scripts rely on; new
-    // columns go at the end.
-    out_ << "time,step,mass,momentum_x,momentum_y,kinetic_energy,potential_energy,internal_energy,"
-            "max_speed,max_density_error,wall_energy\n";
-  }
-  void write(const Diagnostics& d) {
-    char line[512];
-    std::snprintf(line, sizeof line, "%.9g,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.9g,%.9g,%.17g\n", d.time, d.step,
-                  d.mass, d.momentum.x(), d.momentum.y(), d.kinetic_energy, d.potential_energy, d.internal_energy,
-                  d.max_speed, d.max_density_error, d.wall_energy);
-    out_ << line;
-    out_.flush();
-  }
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
- private:
-  std::ofstream out_;
+/// A stop asked for by a signal or by a limit of this invocation.
+struct StopRequested {
+  std::string reason;
 };
 
-std::string duration(double s) {
-  char buf[32];
-  if (s < 60)
-    std::snprintf(buf, sizeof buf, "%.0fs", s);
-  else if (s < 3600)
-    std::snprintf(buf, sizeof buf, "%.0fm%02.0fs", std::floor(s / 60), std::fmod(s, 60));
-  else
-    std::snprintf(buf, sizeof buf, "%.0fh%02.0fm", std::floor(s / 3600), std::fmod(s / 60, 60));
-  return buf;
+/// The output folder of a new run: a previous run's files are refused, or
+/// with `force` removed (its checkpoints too: a later resume must never
+/// find a stale one).
+void clear_previous_run(const fs::path& dir, bool force, bool writer, Domain& domain) {
+  const bool previous =
+      fs::exists(dir / "run.json") || fs::exists(dir / "checkpoint.h5") || fs::exists(dir / "checkpoint.prev.h5");
+  if (!previous) return;
+  if (!force)
+    throw InputError(dir.string() + " holds a previous run (run.json or a checkpoint): `--force` overwrites it, " +
+                     "`reefsph resume " + dir.string() + "` continues it");
+  domain.barrier();  // every rank has looked before rank 0 removes
+  if (writer) {
+    std::vector<std::string> names{"run.json",          "diagnostics.csv",   "gauges.csv",     "paddle.csv",
+                                   "waves.json",        "snapshots.h5",      "snapshots.xdmf", "checkpoint.h5",
+                                   "checkpoint.h5.tmp", "checkpoint.prev.h5"};
+    try {
+      std::ifstream in(dir / "run.json");
+      for (const auto& o : nlohmann::json::parse(in).at("outputs")) names.push_back(o.get<std::string>());
+    } catch (const std::exception&) {
+      // No readable list: the names above.
+    }
+    std::error_code ec;
+    for (const auto& n : names)
+      if (n.find('/') == std::string::npos) fs::remove(dir / n, ec);
+  }
+  domain.barrier();
 }
-
-/// gauges.csv and paddle.csv, one row per gauge interval; the records are
-/// kept for the wave analysis at the end (waves.json).
-class WaveRecorder {
- public:
-  /// Every rank records (the gauges are collective); `writer` writes the files.
-  WaveRecorder(const std::filesystem::path& dir, const Scene& sc, bool paddle, bool writer) : sc_(sc) {
-    if (!sc.gauges.points.empty()) {
-      records_.resize(sc.gauges.points.size());
-      has_gauges_ = true;
-    }
-    if (!writer) return;
-    if (has_gauges_) {
-      gauges_.open(dir / "gauges.csv");
-      gauges_ << "time";
-      for (const auto& g : sc.gauges.points) gauges_ << "," << g.name;
-      gauges_ << "\n";
-    }
-    if (paddle) {
-      paddle_.open(dir / "paddle.csv");
-      paddle_ << "time,position,velocity,eta_d,eta_0\n";
-    }
-  }
-  void write(Simulation& sim) {
-    const double t = sim.state().time;
-    char buf[64];
-    if (has_gauges_) {
-      sim.gauge_elevations(eta_);
-      for (std::size_t i = 0; i < eta_.size(); ++i) records_[i].push_back(eta_[i]);
-      times_.push_back(t);
-    }
-    if (gauges_.is_open()) {
-      std::snprintf(buf, sizeof buf, "%.9g", t);
-      gauges_ << buf;
-      for (const double e : eta_) {
-        std::snprintf(buf, sizeof buf, ",%.9g", e);
-        gauges_ << buf;
-      }
-      gauges_ << "\n";
-      gauges_.flush();
-    }
-    if (paddle_.is_open()) {
-      const auto& p = sim.state().paddle;
-      char line[160];
-      std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g,%.9g\n", t, sim.paddle_position(), p.v, p.eta_d, p.eta_0);
-      paddle_ << line;
-      paddle_.flush();
-    }
-  }
-  /// waves.json: the target wave and the analysis of every record
-  /// (core/waves/analysis.hpp).
-  nlohmann::ordered_json analysis(const Simulation& sim) const {
-    nlohmann::ordered_json j;
-    const auto& w = sc_.wave;
-    std::optional<WaveTiming> timing;
-    if (w.enabled) {
-      j["target"] = {{"case", name_of(w.wave_case)},
-                     {"height", w.height},
-                     {"period", w.period},
-                     {"depth", w.depth},
-                     {"wave_number", sim.wave_maker().wave_number()},
-                     {"piston_transfer_A", sim.wave_maker().transfer()}};
-      timing = sim.wave_maker().timing();
-    }
-    const WaveAnalysis a = analyse_waves(times_, records_, sc_.gauges.points, timing, sc_.gauges.reflection_pair);
-    if (a.reference_gauge) j["reference_gauge"] = *a.reference_gauge;
-    auto gauges = nlohmann::ordered_json::object();
-    for (const auto& g : a.gauges) {
-      nlohmann::ordered_json o = {{"x", g.x},
-                                  {"analysed_from", g.analysed_from},
-                                  {"crossing_band", g.crossing_band},
-                                  {"waves", g.waves.size()}};
-      if (g.mean_height) {
-        o["mean_height"] = *g.mean_height;
-        o["mean_period"] = *g.mean_period;
-      }
-      auto heights = nlohmann::ordered_json::array();
-      for (const auto& wv : g.waves)
-        heights.push_back({{"start", wv.start}, {"height", wv.height}, {"period", wv.period}});
-      o["zero_upcrossing"] = heights;
-      if (g.ratio_to_reference) o["ratio_to_W2"] = *g.ratio_to_reference;
-      gauges[g.name] = o;
-    }
-    j["gauges"] = gauges;
-    if (a.reflection) {
-      nlohmann::ordered_json refl = {{"gauges", a.reflection->gauges}};
-      if (const auto& rf = a.reflection->result) {
-        refl["window"] = {rf->t_from, rf->t_to};
-        refl["incident_height"] = rf->incident_height;
-        refl["reflected_height"] = rf->reflected_height;
-        refl["coefficient"] = rf->coefficient;
-      } else {
-        refl["note"] = "run too short: less than one period after the ramp reached both gauges";
-      }
-      j["reflection"] = refl;
-    }
-    return j;
-  }
-
- private:
-  const Scene& sc_;
-  bool has_gauges_ = false;
-  std::ofstream gauges_, paddle_;
-  std::vector<double> eta_, times_;
-  std::vector<std::vector<double>> records_;
-};
-
-}  // namespace
 
 /// run.json's "parallel" entry (collective): ranks, threads, and the
 /// decomposition's own summary.
@@ -195,113 +97,324 @@ nlohmann::ordered_json parallel_summary(Domain& domain, int threads) {
   return j;
 }
 
-int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain, const MpiSession& session) {
-  // Rank 0 writes every file but snapshots.h5, which all ranks write.
-  const bool writer = domain.rank() == 0;
-  if (writer) std::filesystem::create_directories(opt.out);
-  domain.barrier();
-  const auto t_setup = Clock::now();
-  Simulation sim(scene, domain, opt.threads > 1 ? Threading::openmp : Threading::serial);
-  const double setup_s = std::chrono::duration<double>(Clock::now() - t_setup).count();
+class RunDriver {
+ public:
+  RunDriver(const Scene& sc, const RunOptions& opt, Domain& domain, const MpiSession& session, ResumePoint* resume)
+      : sc_(sc), opt_(opt), domain_(domain), session_(session), resume_(resume), writer_(domain.rank() == 0) {}
 
-  nlohmann::ordered_json run;
-  run["code_version"] = code_version();
-  run["command"] = opt.command_line;
-  run["started"] = utc_now();
-  run["parameters"] = to_json(scene_report(scene));
-  run["derived"] = to_json(derived_values(sim));
-  run["parallel"] = parallel_summary(domain, opt.threads);
-  run["outputs"] = {"run.json", "diagnostics.csv", "snapshots.h5", "snapshots.xdmf"};
-  if (!scene.gauges.points.empty()) {
-    run["outputs"].push_back("gauges.csv");
-    run["outputs"].push_back("waves.json");
-  }
-  if (sim.has_wave_maker()) run["outputs"].push_back("paddle.csv");
-  for (const auto& rec : domain.records()) run["outputs"].push_back(rec.first);
-  run["warnings"] = sim.warnings();
-  if (writer)
-    for (const auto& w : sim.warnings()) std::cerr << "reefsph: warning: " << w << "\n";
-  run["status"] = "running";
-  const auto run_json = opt.out / "run.json";
-  auto save_run = [&] {
-    if (writer) write_atomically(run_json, run.dump(2) + "\n");
-  };
-  save_run();
-
-  if (scene.settle.enabled) {
-    // Before t = 0: the lattice comes to rest, then the gauges are zeroed.
-    const auto ts = Clock::now();
-    if (!opt.quiet && writer)
-      std::cerr << "reefsph: settling for " << scene.settle.time << " s of simulated time before t = 0 ("
-                << scene.settle_steps() << " steps)\n";
-    long settle_steps = 0;
+  /// The run; a failure to write (a full disk, a folder gone) is recorded
+  /// in run.json where it still can be and rethrown naming the checkpoint
+  /// the run can resume from.
+  int run() {
     try {
-      settle_steps = sim.settle();
+      return run_steps();
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      std::string m = e.what();
+      if (last_checkpoint_step_ >= 0)
+        m += "; the last checkpoint (step " + std::to_string(last_checkpoint_step_) +
+             ", t = " + toml_text(Value(last_checkpoint_time_)) + " s) is complete: `reefsph resume " +
+             opt_.out.string() + "` continues the run once the cause is fixed";
+      try {
+        run_["status"] = "failed";
+        run_["message"] = m;
+        run_["finished"] = utc_now();
+        save_run();
+      } catch (const std::exception&) {
+        // run.json cannot be written either (a full disk): the message
+        // still reaches stderr.
+      }
+      throw std::runtime_error(m);
+    }
+  }
+
+ private:
+  int run_steps();
+  const Scene& sc_;
+  const RunOptions& opt_;
+  Domain& domain_;
+  const MpiSession& session_;
+  ResumePoint* resume_;
+  const bool writer_;  // rank 0 writes every file but snapshots.h5 and the checkpoints, which all ranks write
+  std::unique_ptr<Simulation> sim_;
+  nlohmann::ordered_json run_;
+  std::optional<DiagnosticsCsv> diag_;
+  std::unique_ptr<WaveRecorder> waves_;
+  std::unique_ptr<SnapshotWriter> snaps_;
+  std::unique_ptr<CheckpointWriter> checkpoints_;
+  long next_snap_ = 0, next_diag_ = 0, next_gauge_ = 0, next_checkpoint_ = 0;
+  long steps_taken_ = 0;      // by this invocation, settling included
+  double wall_before_ = 0.0;  // run-proper wall seconds of earlier invocations
+  double settle_wall_before_ = 0.0;
+  Clock::time_point started_ = Clock::now(), last_checkpoint_ = Clock::now(), run_started_ = Clock::now();
+  bool in_run_ = false;
+  long last_checkpoint_step_ = -1;  // none written by this invocation
+  double last_checkpoint_time_ = 0.0;
+
+  void save_run() {
+    if (writer_) write_atomically(opt_.out / "run.json", run_.dump(2) + "\n");
+  }
+  /// Output times are multiples of the intervals, taken at the first step
+  /// at or after them (within half a step).
+  bool due(double interval, long& next) const {
+    if (interval <= 0.0) return true;
+    const double t = sim_->state().time + 0.5 * sim_->dt();
+    if (t < static_cast<double>(next) * interval) return false;
+    while (t >= static_cast<double>(next) * interval) ++next;
+    return true;
+  }
+  void write_diagnostics() {
+    const Diagnostics d = sim_->diagnostics();  // collective
+    if (diag_) diag_->write(d);
+  }
+  double run_wall() const { return wall_before_ + (in_run_ ? seconds_since(run_started_) : 0.0); }
+  void start_run_json();
+  void checkpoint(const char* phase);
+  /// After every step (collective): a stop by signal or limit, or a
+  /// checkpoint by the clock, agreed on by every rank.
+  void after_any_step(const char* phase, bool checkpoint_due_by_time);
+  int stopped(const StopRequested& s);
+  int unstable(const InstabilityError& e, const char* when);
+};
+
+void RunDriver::start_run_json() {
+  const bool fresh = resume_ == nullptr;
+  if (!fresh) {
+    try {
+      std::ifstream in(opt_.out / "run.json");
+      run_ = nlohmann::ordered_json::parse(in);
+    } catch (const std::exception&) {
+      run_ = nlohmann::ordered_json::object();
+    }
+  }
+  if (fresh || !run_.contains("parameters")) {
+    run_["code_version"] = code_version();
+    run_["command"] = opt_.command_line;
+    run_["started"] = utc_now();
+    run_["parameters"] = to_json(scene_report(sc_));
+    run_["derived"] = to_json(derived_values(*sim_));
+    run_["outputs"] = {"run.json", "diagnostics.csv", "snapshots.h5", "snapshots.xdmf", "checkpoint.h5"};
+    if (!sc_.gauges.points.empty()) {
+      run_["outputs"].push_back("gauges.csv");
+      run_["outputs"].push_back("waves.json");
+    }
+    if (sim_->has_wave_maker()) run_["outputs"].push_back("paddle.csv");
+    for (const auto& rec : domain_.records()) run_["outputs"].push_back(rec.first);
+    run_["warnings"] = sim_->warnings();
+  }
+  if (!fresh) {
+    const auto& ck = resume_->checkpoint;
+    run_["parameters"]["time"]["end"] = sc_.time.end;
+    run_["derived"]["steps"] = sc_.steps();
+    run_["resumed"].push_back({{"at", utc_now()},
+                               {"command", opt_.command_line},
+                               {"code_version", code_version()},
+                               {"checkpoint", ck.file.filename().string()},
+                               {"phase", resume_->meta.at("phase")},
+                               {"step", ck.state.step},
+                               {"time", ck.state.time}});
+    run_.erase("message");
+    run_.erase("finished");
+  }
+  run_["parallel"] = parallel_summary(domain_, opt_.threads);
+  run_["status"] = "running";
+  save_run();
+}
+
+void RunDriver::checkpoint(const char* phase) {
+  nlohmann::ordered_json m;
+  m["format"] = 1;
+  m["code_version"] = code_version();
+  m["written"] = utc_now();
+  m["phase"] = phase;
+  m["scene"] = {{"argument", opt_.scene_argument}, {"sets", opt_.sets}};
+  m["time_end"] = sc_.time.end;
+  m["intervals"] = {{"snapshot", sc_.output.snapshot_interval},
+                    {"diagnostics", sc_.output.diagnostics_interval},
+                    {"gauges", sc_.gauges.interval}};
+  m["parameters"] = to_json(scene_report(sc_));
+  m["counters"] = {
+      {"snapshot", next_snap_}, {"diagnostics", next_diag_}, {"gauges", next_gauge_}, {"checkpoint", next_checkpoint_}};
+  m["snapshots"] = snaps_ ? snaps_->count() : 0;
+  FileSizes sizes;
+  if (diag_) sizes["diagnostics.csv"] = diag_->size();
+  if (waves_) waves_->sizes(sizes);
+  m["files"] = sizes;
+  m["wall_seconds"] = run_wall();
+  m["settle_wall_seconds"] = settle_wall_before_ + (in_run_ ? 0.0 : seconds_since(started_));
+  static const std::vector<double> none;
+  static const std::vector<std::vector<double>> no_records;
+  checkpoints_->write(sim_->state(), m.dump(), waves_ ? waves_->times() : none,
+                      waves_ ? waves_->records() : no_records);
+  last_checkpoint_ = Clock::now();
+  last_checkpoint_step_ = sim_->state().step;
+  last_checkpoint_time_ = sim_->state().time;
+}
+
+void RunDriver::after_any_step(const char* phase, bool checkpoint_due_by_time) {
+  ++steps_taken_;
+  // The step limit is the same on every rank; a signal and the clocks (rank
+  // 0's) are summed over the ranks every kPoll steps, so that all act at the
+  // same step: [signal, clock checkpoint, wall-time limit].
+  const bool limit = opt_.stop_after_steps > 0 && steps_taken_ >= opt_.stop_after_steps;
+  double ask[3] = {0.0, 0.0, limit ? 1.0 : 0.0};
+  constexpr long kPoll = 10;
+  const bool many = domain_.ranks() > 1;
+  if (!many || steps_taken_ % kPoll == 0) {
+    ask[0] = stop_signal() != 0 ? 1.0 : 0.0;
+    if (writer_) {
+      const double every = sc_.output.checkpoint_wall_interval;
+      ask[1] = every > 0.0 && seconds_since(last_checkpoint_) >= every ? 1.0 : 0.0;
+      if (opt_.max_wall_seconds > 0.0 && seconds_since(started_) >= opt_.max_wall_seconds) ask[2] = 1.0;
+    } else {
+      ask[2] = 0.0;  // rank 0 speaks for the limits, the step limit included
+    }
+    if (many) domain_.sum(std::span<double>(ask, 3));
+  }
+  const bool stop = ask[0] > 0.0 || ask[2] > 0.0;
+  if (stop || ask[1] > 0.0 || checkpoint_due_by_time) checkpoint(phase);
+  if (!stop) return;
+  std::string why;
+  if (ask[0] > 0.0) {
+    const int s = stop_signal();
+    why = domain_.first_text(s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : s ? "a signal" : "");
+  } else {
+    why = limit ? "--stop-after-steps " + std::to_string(opt_.stop_after_steps)
+                : "--max-wall-time " + toml_text(Value(opt_.max_wall_seconds)) + " s";
+  }
+  throw StopRequested{why};
+}
+
+int RunDriver::stopped(const StopRequested& s) {
+  const auto& st = sim_->state();
+  std::ostringstream m;
+  m << "stopped by " << s.reason << (in_run_ ? "" : " while settling") << " at step " << st.step << ", t = " << st.time
+    << " s, with a checkpoint: `reefsph resume " << opt_.out.string() << "` continues the run";
+  run_["status"] = "stopped";
+  run_["message"] = m.str();
+  run_["finished"] = utc_now();
+  save_run();
+  if (writer_) std::cerr << "\nreefsph: " << m.str() << "\n";
+  return kStopped;
+}
+
+int RunDriver::unstable(const InstabilityError& e, const char* when) {
+  run_["status"] = "unstable";
+  run_["message"] = std::string(when) + e.what();
+  run_["finished"] = utc_now();
+  save_run();
+  if (writer_) std::cerr << "reefsph: " << run_["message"].get<std::string>() << "\n";
+  return kUnstable;
+}
+
+int RunDriver::run_steps() {
+  const bool fresh = resume_ == nullptr;
+  const std::string phase0 = fresh ? "settle" : resume_->meta.at("phase").get<std::string>();
+  if (!fresh && phase0 == "run" && resume_->checkpoint.state.step >= sc_.steps()) {
+    if (writer_)
+      std::cerr << "reefsph: " << opt_.out.string() << ": the run is complete (t = " << resume_->checkpoint.state.time
+                << " s, time.end = " << sc_.time.end << " s): nothing to resume; --set time.end=... extends it\n";
+    return kSuccess;
+  }
+  if (writer_) fs::create_directories(opt_.out);
+  if (fresh) clear_previous_run(opt_.out, opt_.force, writer_, domain_);
+  domain_.barrier();
+  if (!fresh) {
+    wall_before_ = resume_->meta.value("wall_seconds", 0.0);
+    settle_wall_before_ = resume_->meta.value("settle_wall_seconds", 0.0);
+  }
+  const auto t_setup = Clock::now();
+  sim_ = std::make_unique<Simulation>(sc_, domain_, opt_.threads > 1 ? Threading::openmp : Threading::serial,
+                                      fresh ? nullptr : &resume_->checkpoint.state);
+  const double setup_s = seconds_since(t_setup);
+  start_run_json();
+  if (writer_ && fresh)
+    for (const auto& w : sim_->warnings()) std::cerr << "reefsph: warning: " << w << "\n";
+  checkpoints_ = session_.make_checkpoint_writer(opt_.out);
+  install_stop_signals();
+  started_ = last_checkpoint_ = Clock::now();
+
+  const bool settle_now = sc_.settle.enabled && phase0 == "settle";
+  if (settle_now) {
+    // Before t = 0: the lattice comes to rest, then the gauges are zeroed.
+    if (!opt_.quiet && writer_)
+      std::cerr << "reefsph: settling for " << sc_.settle.time << " s of simulated time before t = 0 ("
+                << sc_.settle_steps() << " steps)\n";
+    try {
+      sim_->settle([&] { after_any_step("settle", false); });
     } catch (const InstabilityError& e) {
-      run["status"] = "unstable";
-      run["message"] = std::string("while settling: ") + e.what();
-      run["finished"] = utc_now();
-      save_run();
-      if (writer) std::cerr << "reefsph: " << run["message"].get<std::string>() << "\n";
-      return kUnstable;
+      return unstable(e, "while settling: ");
+    } catch (const StopRequested& s) {
+      return stopped(s);
     }
     nlohmann::ordered_json zeros = nlohmann::ordered_json::object();
-    const auto& z = sim.state().gauge_zero;
-    for (std::size_t i = 0; i < z.size(); ++i) zeros[scene.gauges.points[i].name] = z[i];
-    run["settle"] = {{"steps", settle_steps},
-                     {"wall_seconds", std::chrono::duration<double>(Clock::now() - ts).count()},
-                     {"gauge_zero", zeros},
-                     {"eta0_zero", sim.state().eta0_zero}};
+    const auto& z = sim_->state().gauge_zero;
+    for (std::size_t i = 0; i < z.size(); ++i) zeros[sc_.gauges.points[i].name] = z[i];
+    run_["settle"] = {{"steps", sc_.settle_steps()},
+                      {"wall_seconds", settle_wall_before_ + seconds_since(started_)},
+                      {"gauge_zero", zeros},
+                      {"eta0_zero", sim_->state().eta0_zero}};
     save_run();
   }
-  std::optional<DiagnosticsCsv> diag;
-  if (writer) diag.emplace(opt.out / "diagnostics.csv");
-  WaveRecorder waves(opt.out, scene, sim.has_wave_maker(), writer);
-  const auto snapshot_writer = session.make_snapshot_writer(opt.out);
-  SnapshotWriter& snaps = *snapshot_writer;
-  const double dt = sim.dt();
-  // Output times are multiples of the intervals, taken at the first step at
-  // or after them (within half a step).
-  auto due = [&](double interval, long& next) {
-    if (interval <= 0.0) return true;
-    if (sim.state().time + 0.5 * dt >= static_cast<double>(next) * interval) {
-      while (sim.state().time + 0.5 * dt >= static_cast<double>(next) * interval) ++next;
-      return true;
-    }
-    return false;
-  };
-  auto write_diagnostics = [&] {
-    const Diagnostics d = sim.diagnostics();  // collective
-    if (diag) diag->write(d);
-  };
-  long next_snap = 0, next_diag = 0, next_gauge = 0;
-  due(scene.output.snapshot_interval, next_snap);
-  due(scene.output.diagnostics_interval, next_diag);
-  due(scene.gauges.interval, next_gauge);
-  snaps.write(sim.state());
-  write_diagnostics();
-  waves.write(sim);
+  // The row files start with the run proper; a run resumed in it continues
+  // them from the checkpoint's sizes and counters.
+  const bool outputs_fresh = fresh || phase0 == "settle";
+  FileSizes sizes;
+  if (!outputs_fresh) sizes = resume_->meta.at("files").get<FileSizes>();
+  if (writer_)
+    diag_.emplace(opt_.out / "diagnostics.csv",
+                  outputs_fresh ? std::nullopt : std::optional<std::uintmax_t>(sizes.at("diagnostics.csv")));
+  waves_ =
+      std::make_unique<WaveRecorder>(opt_.out, sc_, sim_->has_wave_maker(), writer_, outputs_fresh ? nullptr : &sizes);
+  snaps_ = session_.make_snapshot_writer(
+      opt_.out, outputs_fresh ? std::nullopt : std::optional<std::size_t>(resume_->meta.at("snapshots")));
+  if (outputs_fresh) {
+    due(sc_.output.snapshot_interval, next_snap_);
+    due(sc_.output.diagnostics_interval, next_diag_);
+    due(sc_.gauges.interval, next_gauge_);
+    due(sc_.output.checkpoint_interval, next_checkpoint_);
+    snaps_->write(sim_->state());
+    write_diagnostics();
+    waves_->write(*sim_);
+  } else {
+    const auto& c = resume_->meta.at("counters");
+    next_snap_ = c.at("snapshot");
+    next_diag_ = c.at("diagnostics");
+    next_gauge_ = c.at("gauges");
+    next_checkpoint_ = c.at("checkpoint");
+    waves_->restore(resume_->checkpoint.gauge_times, resume_->checkpoint.gauge_records);
+  }
 
-  const bool progress = !opt.quiet && writer && isatty(STDERR_FILENO);
-  const auto t0 = Clock::now();
-  auto last_progress = t0;
+  const bool progress = !opt_.quiet && writer_ && isatty(STDERR_FILENO);
+  const long first_step = sim_->state().step;
+  in_run_ = true;
+  run_started_ = Clock::now();
+  auto last_progress = run_started_;
   int code = kSuccess;
   std::string message;
-  double wall = 0.0;
   try {
-    sim.run_until(scene.steps(), [&](long done, long total) {
+    sim_->run_until(sc_.steps(), [&](long done, long total) {
       const bool last = done == total;
-      if (due(scene.output.diagnostics_interval, next_diag) || last) write_diagnostics();
-      if (due(scene.gauges.interval, next_gauge)) waves.write(sim);
-      if ((scene.output.snapshot_interval > 0.0 && due(scene.output.snapshot_interval, next_snap)) || last)
-        snaps.write(sim.state());
+      const bool diag = due(sc_.output.diagnostics_interval, next_diag_);
+      if (diag) write_diagnostics();
+      if (due(sc_.gauges.interval, next_gauge_)) waves_->write(*sim_);
+      const bool snap = sc_.output.snapshot_interval > 0.0 && due(sc_.output.snapshot_interval, next_snap_);
+      if (snap) snaps_->write(sim_->state());
+      // The checkpoint holds the rows due by the schedule; the end's extra
+      // rows follow it, so that a longer resumed run drops them.
+      const bool by_time =
+          last || (sc_.output.checkpoint_interval > 0.0 && due(sc_.output.checkpoint_interval, next_checkpoint_));
+      after_any_step("run", by_time);
+      if (last && !diag) write_diagnostics();
+      if (last && !snap) snaps_->write(sim_->state());
       const auto now = Clock::now();
       if (progress && (now - last_progress > std::chrono::milliseconds(500) || last)) {
         last_progress = now;
-        const double el = std::chrono::duration<double>(now - t0).count();
+        const double el = std::chrono::duration<double>(now - run_started_).count();
         const double rate = static_cast<double>(done) / el;
-        std::fprintf(stderr, "\r  t = %.4f s  %5.1f%%  %8.0f steps/s  ETA %s   ", sim.state().time,
-                     100.0 * static_cast<double>(done) / static_cast<double>(total), rate,
+        std::fprintf(stderr, "\r  t = %.4f s  %5.1f%%  %8.0f steps/s  ETA %s   ", sim_->state().time,
+                     100.0 * static_cast<double>(sim_->state().step) / static_cast<double>(sc_.steps()), rate,
                      duration(static_cast<double>(total - done) / rate).c_str());
       }
     });
@@ -310,29 +423,46 @@ int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain, const M
     if (progress) std::fprintf(stderr, "\n");
     code = kUnstable;
     message = e.what();
-    if (writer) std::cerr << "reefsph: " << message << "\n";
+    if (writer_) std::cerr << "reefsph: " << message << "\n";
+  } catch (const StopRequested& s) {
+    return stopped(s);
   }
-  wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  const long steps = sim.state().step;
-  const auto particles = sim.global_particles();
-  run["finished"] = utc_now();
-  run["status"] = code == kSuccess ? "completed" : "unstable";
-  if (!message.empty()) run["message"] = message;
-  run["timing"] = {{"setup_seconds", setup_s},
-                   {"wall_seconds", wall},
-                   {"steps", steps},
-                   {"simulated_time", sim.state().time},
-                   {"snapshots", snaps.count()},
-                   {"particle_steps_per_second",
-                    wall > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / wall : 0.0}};
-  run["parallel"] = parallel_summary(domain, opt.threads);
-  if (writer) {
-    for (const auto& [name, text] : domain.records()) write_atomically(opt.out / name, text);
-    if (sim.has_wave_maker() || !scene.gauges.points.empty())
-      write_atomically(opt.out / "waves.json", waves.analysis(sim).dump(2) + "\n");
+  const double wall = seconds_since(run_started_);
+  const long steps = sim_->state().step;
+  const auto particles = sim_->global_particles();
+  run_["finished"] = utc_now();
+  run_["status"] = code == kSuccess ? "completed" : "unstable";
+  if (!message.empty()) run_["message"] = message;
+  const double total_wall = wall_before_ + wall;
+  run_["timing"] = {{"setup_seconds", setup_s},
+                    {"wall_seconds", total_wall},
+                    {"steps", steps},
+                    {"simulated_time", sim_->state().time},
+                    {"snapshots", snaps_->count()},
+                    {"particle_steps_per_second",
+                     total_wall > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / total_wall : 0.0}};
+  if (!fresh)
+    run_["timing"]["this_invocation"] = {
+        {"wall_seconds", wall},
+        {"steps", steps - first_step},
+        {"particle_steps_per_second",
+         wall > 0 ? static_cast<double>(steps - first_step) * static_cast<double>(particles) / wall : 0.0}};
+  run_["parallel"] = parallel_summary(domain_, opt_.threads);
+  if (writer_) {
+    for (const auto& [name, text] : domain_.records()) write_atomically(opt_.out / name, text);
+    if (sim_->has_wave_maker() || !sc_.gauges.points.empty())
+      write_atomically(opt_.out / "waves.json", waves_->analysis(*sim_).dump(2) + "\n");
   }
   save_run();
   return code;
+}
+
+}  // namespace
+
+int run_scene(const Scene& scene, const RunOptions& opt, Domain& domain, const MpiSession& session,
+              ResumePoint* resume) {
+  RunDriver driver(scene, opt, domain, session, resume);
+  return driver.run();
 }
 
 }  // namespace reefsph

@@ -3,6 +3,8 @@ add_library(reefsph_parallel STATIC
   halo_plan.cpp
   mpi_domain.cpp
   mpi_session.cpp
+  checkpoint.cpp
+  h5_util.cpp
   snapshot_writer.cpp
 )
 add_library(reefsph::parallel ALIAS reefsph_parallel)

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "parallel/checkpoint.hpp"
 #include "parallel/mpi_domain.hpp"
 #include "parallel/snapshot_writer.hpp"
 
@@ -45,8 +46,13 @@ std::unique_ptr<Domain> MpiSession::make_domain(const Scene& scene) const {
   return std::make_unique<MpiDomain>(MPI_COMM_WORLD, scene.parallel);
 }
 
-std::unique_ptr<SnapshotWriter> MpiSession::make_snapshot_writer(const std::filesystem::path& dir) const {
-  return std::make_unique<SnapshotWriter>(dir, active_ ? MPI_COMM_WORLD : MPI_COMM_NULL);
+std::unique_ptr<SnapshotWriter> MpiSession::make_snapshot_writer(const std::filesystem::path& dir,
+                                                                 std::optional<std::size_t> resume_from) const {
+  return std::make_unique<SnapshotWriter>(dir, active_ ? MPI_COMM_WORLD : MPI_COMM_NULL, resume_from);
+}
+
+std::unique_ptr<CheckpointWriter> MpiSession::make_checkpoint_writer(const std::filesystem::path& dir) const {
+  return std::make_unique<CheckpointWriter>(dir, active_ ? MPI_COMM_WORLD : MPI_COMM_NULL);
 }
 
 void MpiSession::abort(int code) const {

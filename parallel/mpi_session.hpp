@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "core/run/domain.hpp"
 #include "core/scene/scene.hpp"
@@ -15,6 +16,7 @@
 namespace reefsph {
 
 class SnapshotWriter;
+class CheckpointWriter;
 
 class MpiSession {
  public:
@@ -34,7 +36,12 @@ class MpiSession {
   std::unique_ptr<Domain> make_domain(const Scene& scene) const;
   /// The run's snapshots.h5 in `dir`: written collectively by every process
   /// of the launch when active, else by this process alone.
-  std::unique_ptr<SnapshotWriter> make_snapshot_writer(const std::filesystem::path& dir) const;
+  /// With `resume_from`, the existing file continued after its first
+  /// *resume_from snapshots.
+  std::unique_ptr<SnapshotWriter> make_snapshot_writer(const std::filesystem::path& dir,
+                                                       std::optional<std::size_t> resume_from = {}) const;
+  /// The run's checkpoints in `dir`, written like its snapshots.
+  std::unique_ptr<CheckpointWriter> make_checkpoint_writer(const std::filesystem::path& dir) const;
   /// End every process of the launch (an error on some processes only).
   [[noreturn]] void abort(int code) const;
 

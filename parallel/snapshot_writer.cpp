@@ -1,50 +1,24 @@
 /// \file snapshot_writer.cpp
 #include "parallel/snapshot_writer.hpp"
 
-#include <hdf5.h>
-
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
+#include "parallel/h5_util.hpp"
+
 namespace reefsph {
 
-namespace {
-static_assert(sizeof(hid_t) == sizeof(H5Handle::Id), "H5Handle holds a hid_t");
+using h5::check;
+using h5::hold;
 
-void check(herr_t e, const char* what) {
-  if (e < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
-}
-/// `id` held by a handle that closes it with `closer`; a negative id (the
-/// call failed) throws, naming `what`.
-H5Handle hold(hid_t id, herr_t (*closer)(hid_t), const std::string& what) {
-  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
-  return H5Handle(id, closer);
-}
-}  // namespace
-
-/// Rows [offset, offset + n) of a dataset of `total` rows and `cols` columns
-/// (1: a vector). In a parallel run every rank calls it (collective create
-/// and write), a rank without particles with an empty selection.
+/// Rows [offset, offset + n) of a dataset of `total` rows (h5::write_rows).
 void SnapshotWriter::write_dataset(std::int64_t where, const char* name, std::int64_t type, const void* data,
                                    std::size_t n, std::size_t cols) const {
-  const int rank = cols == 1 ? 1 : 2;
-  hsize_t dims[2] = {total_, cols};
-  const H5Handle file_space = hold(H5Screate_simple(rank, dims, nullptr), H5Sclose, "H5Screate_simple");
-  const H5Handle ds = hold(H5Dcreate2(where, name, type, file_space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                           H5Dclose, std::string("creating dataset ") + name);
-  hsize_t start[2] = {offset_, 0}, count[2] = {n, cols};
-  const H5Handle mem_space = hold(H5Screate_simple(rank, count, nullptr), H5Sclose, "H5Screate_simple");
-  if (n > 0) {
-    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), "H5Sselect_hyperslab");
-  } else {
-    H5Sselect_none(file_space.get());
-    H5Sselect_none(mem_space.get());
-  }
-  if (total_ > 0) check(H5Dwrite(ds.get(), type, mem_space.get(), file_space.get(), transfer_.get(), data), "H5Dwrite");
+  h5::write_rows(where, name, type, data, n, cols, {total_, offset_}, transfer_.get());
 }
 
-SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm)
+SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm, std::optional<std::size_t> resume_from)
     : dir_(dir), access_(H5P_DEFAULT, nullptr), transfer_(H5P_DEFAULT, nullptr), comm_(comm) {
   if (comm_ != MPI_COMM_NULL) {
     MPI_Comm_rank(comm_, &rank_);
@@ -52,6 +26,10 @@ SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm)
     check(H5Pset_fapl_mpio(access_.get(), comm_, MPI_INFO_NULL), "H5Pset_fapl_mpio");
     transfer_ = hold(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "H5Pcreate");
     check(H5Pset_dxpl_mpio(transfer_.get(), H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
+  }
+  if (resume_from) {
+    reopen(*resume_from);
+    return;
   }
   const auto path = (dir_ / "snapshots.h5").string();
   H5Handle file =
@@ -61,6 +39,114 @@ SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm)
 }
 
 SnapshotWriter::~SnapshotWriter() = default;
+
+namespace {
+
+/// The snapshot groups of an open snapshots.h5, in write order (they are
+/// named by their index).
+std::vector<std::string> snapshot_names(hid_t file, const std::string& path) {
+  H5Handle g = hold(H5Gopen2(file, "/snapshots", H5P_DEFAULT), H5Gclose, path + ": opening /snapshots");
+  H5G_info_t info;
+  check(H5Gget_info(g.get(), &info), "H5Gget_info");
+  std::vector<std::string> names;
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    char name[64];
+    if (H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name, H5P_DEFAULT) < 0)
+      throw std::runtime_error("HDF5: " + path + ": reading the snapshot names failed");
+    names.emplace_back(name);
+  }
+  return names;
+}
+
+void require_snapshots(const std::vector<std::string>& names, std::size_t keep, const std::string& path) {
+  if (names.size() < keep)
+    throw std::runtime_error(path + " holds " + std::to_string(names.size()) + " snapshots, fewer than the " +
+                             std::to_string(keep) + " the checkpoint counted: it is not this run's file");
+}
+
+/// Unlink the snapshots from index `keep` on, in place.
+void trim_in_place(const std::string& path, std::size_t keep) {
+  H5Handle file = hold(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "reopening " + path);
+  const auto names = snapshot_names(file.get(), path);
+  require_snapshots(names, keep, path);
+  for (std::size_t i = keep; i < names.size(); ++i) {
+    const std::string group = "/snapshots/" + names[i];
+    check(H5Ldelete(file.get(), group.c_str(), H5P_DEFAULT), "removing " + group);
+  }
+  check(file.close(), "closing " + path);
+}
+
+/// A new file holding the first `keep` snapshots and the vertex lists,
+/// copied from the old one, put in its place.
+void rebuild(const std::filesystem::path& path, std::size_t keep) {
+  const std::string p = path.string(), tmp = p + ".tmp";
+  {
+    H5Handle old = hold(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "reading " + p);
+    const auto names = snapshot_names(old.get(), p);
+    require_snapshots(names, keep, p);
+    H5Handle out = hold(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "creating " + tmp);
+    hold(H5Gcreate2(out.get(), "/snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "creating /snapshots");
+    for (std::size_t i = 0; i < keep; ++i) {
+      const std::string g = "/snapshots/" + names[i];
+      check(H5Ocopy(old.get(), g.c_str(), out.get(), g.c_str(), H5P_DEFAULT, H5P_DEFAULT), "copying " + g);
+    }
+    H5G_info_t info;
+    check(H5Gget_info(old.get(), &info), "H5Gget_info");
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+      char name[64];
+      if (H5Lget_name_by_idx(old.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name, H5P_DEFAULT) < 0)
+        continue;
+      if (std::string(name).rfind("vertices_", 0) == 0)
+        check(H5Ocopy(old.get(), name, out.get(), name, H5P_DEFAULT, H5P_DEFAULT), std::string("copying ") + name);
+    }
+    check(out.close(), "closing " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+void SnapshotWriter::reopen(std::size_t keep) {
+  const auto path = dir_ / "snapshots.h5";
+  const std::string p = path.string();
+  // Rank 0 alone puts the file right; the others wait for its word.
+  std::string failure;
+  if (rank_ == 0) {
+    try {
+      const h5::QuietErrors quiet;
+      trim_in_place(p, keep);
+    } catch (const std::exception&) {
+      // A write that failed part-way (a full disk) can leave the file
+      // damaged past its last complete snapshot: copy the complete ones.
+      try {
+        rebuild(path, keep);
+      } catch (const std::exception& e) {
+        failure = std::string(e.what()) + " (" + p + " cannot be continued: move it away to resume without it)";
+      }
+    }
+    if (failure.empty()) try {
+        H5Handle file = hold(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "reading " + p);
+        const auto names = snapshot_names(file.get(), p);
+        for (std::size_t i = 0; i < keep; ++i) {
+          const std::string group = "/snapshots/" + names[i];
+          const H5Handle gi = hold(H5Gopen2(file.get(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
+          double t = 0.0;
+          const H5Handle a = hold(H5Aopen(gi.get(), "time", H5P_DEFAULT), H5Aclose, group + ": time");
+          check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &t), group + ": reading time");
+          const H5Handle ds = hold(H5Dopen2(gi.get(), "id", H5P_DEFAULT), H5Dclose, group + "/id");
+          const H5Handle sp = hold(H5Dget_space(ds.get()), H5Sclose, "H5Dget_space");
+          entries_.push_back({group, t, static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp.get()))});
+        }
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+  }
+  h5::broadcast_text(failure, comm_);
+  if (!failure.empty()) throw std::runtime_error(failure);
+  // Off rank 0 only the count matters (it names the next group).
+  if (rank_ != 0) entries_.assign(keep, Entry{"", 0.0, 0});
+  if (rank_ == 0) write_xdmf();
+}
 
 // The file is open only while a snapshot is written: between snapshots it is
 // closed and complete, so it can be read during a run and survives a crash.
@@ -151,7 +237,12 @@ void SnapshotWriter::write_xdmf() const {
       o << "    </Attribute>\n   </Grid>\n";
     }
     o << "  </Grid>\n </Domain>\n</Xdmf>\n";
-    if (!o) throw std::runtime_error("cannot write " + tmp.string());
+    if (!o.flush()) {
+      o.close();
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + tmp.string() + " (disk full?)");
+    }
   }
   std::filesystem::rename(tmp, dir_ / "snapshots.xdmf");
 }

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,11 @@ namespace reefsph {
 class SnapshotWriter {
  public:
   /// Creates DIR/snapshots.h5: collective over `comm`, or by this process
-  /// alone with MPI_COMM_NULL.
-  SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm);
+  /// alone with MPI_COMM_NULL. With `resume_from` (a resumed run): opens the
+  /// existing file instead, keeps its first `*resume_from` snapshots, removes
+  /// any later ones (written after the checkpoint the run resumes from) and
+  /// appends after them.
+  SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm, std::optional<std::size_t> resume_from = {});
   ~SnapshotWriter();
   SnapshotWriter(const SnapshotWriter&) = delete;
   SnapshotWriter& operator=(const SnapshotWriter&) = delete;
@@ -42,6 +46,8 @@ class SnapshotWriter {
 
  private:
   void write_xdmf() const;
+  /// Read the first `keep` snapshots' entries and unlink the later groups.
+  void reopen(std::size_t keep);
   void write_dataset(std::int64_t where, const char* name, std::int64_t type, const void* data, std::size_t n,
                      std::size_t cols) const;
   struct Entry {

@@ -19,6 +19,7 @@ for scheme in ${SCHEMES:-improved conventional}; do
     declare -A rates=()
     for r in $(seq "$repeats"); do
       for bin in "$@"; do
+        rm -rf "$tmp/run"  # a folder holding a run is refused; old binaries have no --force
         "$bin" run "$scene" --quiet --threads "$threads" --set scheme.name=$scheme --set time.end="$end" \
           --set output.snapshot_interval=0 "${sets[@]}" --out "$tmp/run" > /dev/null
         rates[$bin]+="$(/usr/bin/python3 -c "import json;d=json.load(open('$tmp/run/run.json'));t=d['timing'];print(d['derived']['particles'],t['steps'],t['particle_steps_per_second'])");"

@@ -23,6 +23,7 @@ for r in $(seq "$repeats"); do
     read -r name rest <<< "$v"
     sets=()
     for kv in $rest; do sets+=(--set "$kv"); done
+    rm -rf "$tmp/run"  # a folder holding a run is refused; old binaries have no --force
     "$bin" run "$scene" --quiet --threads "$threads" --set time.end="$end" --set output.snapshot_interval=0 \
       "${sets[@]}" --out "$tmp/run" > /dev/null
     rates[$name]+="$(/usr/bin/python3 -c "

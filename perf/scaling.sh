@@ -36,6 +36,7 @@ for r in $(seq "$repeats"); do
     cores=$(( ranks * threads ))
     policy=active
     [ "$cores" -gt "$(nproc)" ] && policy=passive
+    rm -rf "${tmp:?}/$c"  # a folder holding a run is refused; old binaries have no --force
     OMP_WAIT_POLICY=$policy mpirun -np "$ranks" --oversubscribe --bind-to none "$bin" run reef-tank --quiet \
       --threads "$threads" --set particles.dp="$dp" --set time.end="$end" --set settle.time="$dt" \
       --set output.snapshot_interval=0 --set output.diagnostics_interval=1000 --out "$tmp/$c" > /dev/null

@@ -18,6 +18,7 @@ for scheme in improved conventional; do
   for threads in 1 2; do
     rates=()
     for r in $(seq "$repeats"); do
+      rm -rf "$tmp/run"  # a folder holding a run is refused
       "$bin" run "$scene" --quiet --threads "$threads" --set scheme.name=$scheme --set time.end="$end" \
         --set output.snapshot_interval=0 --out "$tmp/run" > /dev/null
       rates+=("$(/usr/bin/python3 -c "import json;d=json.load(open('$tmp/run/run.json'));t=d['timing'];print(t['wall_seconds'],t['particle_steps_per_second'],d['derived']['particles'],t['steps'])")")

@@ -46,6 +46,8 @@ reefsph_test(test_lattice unit)
 reefsph_test(test_slabs unit)
 reefsph_test(test_simulation unit)
 reefsph_test(test_cli unit)
+reefsph_test(test_checkpoint unit)
+add_dependencies(test_checkpoint reefsph)
 add_dependencies(test_cli reefsph)
 reefsph_test(test_halo_plan unit)
 target_link_libraries(test_halo_plan PRIVATE reefsph::parallel)
@@ -65,7 +67,8 @@ set(FLUME_SETS_delta-plus --set particles.dp=0.0077777 --set particles.h_over_dp
 foreach(scheme improved conventional delta-plus)
   add_test(NAME flat_flume_${scheme}
            COMMAND reefsph run "${CMAKE_CURRENT_SOURCE_DIR}/scenes/flat-flume.toml"
-                   --set scheme.name=${scheme} ${FLUME_SETS_${scheme}} --threads 1 --out "${FLUME_RUNS}/${scheme}" --quiet)
+                   --set scheme.name=${scheme} ${FLUME_SETS_${scheme}} --threads 1 --out "${FLUME_RUNS}/${scheme}" --quiet
+                   --force)
   set_tests_properties(flat_flume_${scheme} PROPERTIES FIXTURES_SETUP flat_flume TIMEOUT 900 LABELS physics-slow
                                                      PROCESSORS 1)
 endforeach()
@@ -82,7 +85,7 @@ set(STANDING_WAVE_RUNS "${CMAKE_CURRENT_BINARY_DIR}/standing-wave")
 add_test(NAME standing_wave_delta-plus
          COMMAND reefsph run "${PROJECT_SOURCE_DIR}/perf/scenes/standing-wave.toml" --set scheme.name=delta-plus
                  --set particles.h_over_dp=2.0 --set time.end=5.1 --threads 1 --out "${STANDING_WAVE_RUNS}/delta-plus"
-                 --quiet)
+                 --quiet --force)
 set_tests_properties(standing_wave_delta-plus PROPERTIES FIXTURES_SETUP standing_wave TIMEOUT 900
                                                          LABELS physics-slow PROCESSORS 1)
 add_executable(test_standing_wave test_standing_wave.cpp)
@@ -120,7 +123,8 @@ foreach(scene dam-break reef-tank dam-break-delta-plus)
     set(builtin ${MPI_SCENE_${scene}})
   endif()
   add_test(NAME mpi_${scene}_serial
-           COMMAND reefsph run ${builtin} ${MPI_SETS_${scene}} --threads 1 --out "${MPI_RUNS}/${scene}/serial" --quiet)
+           COMMAND reefsph run ${builtin} ${MPI_SETS_${scene}} --threads 1 --out "${MPI_RUNS}/${scene}/serial" --quiet
+                   --force)
   set_tests_properties(mpi_${scene}_serial PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 LABELS mpi PROCESSORS 1)
   foreach(ranks 1 2 3 4)
     foreach(threads 1 2)
@@ -129,12 +133,43 @@ foreach(scene dam-break reef-tank dam-break-delta-plus)
       add_test(NAME ${name}
                COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe
                        $<TARGET_FILE:reefsph> run ${builtin} ${MPI_SETS_${scene}} --threads ${threads}
-                       --out "${MPI_RUNS}/${scene}/np${ranks}_t${threads}" --quiet)
+                       --out "${MPI_RUNS}/${scene}/np${ranks}_t${threads}" --quiet --force)
       set_tests_properties(${name} PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}" TIMEOUT 300
                                               PROCESSORS ${processors} LABELS mpi)
     endforeach()
   endforeach()
 endforeach()
+# Restarts: the short reef tank stopped part-way and resumed, each compared
+# by test_mpi_equivalence with the uninterrupted one-process run above:
+# stopped while settling (40 of 75 steps) on one process and resumed on two
+# ranks; stopped in the run proper on two ranks (step 75 of 300) and resumed
+# on three; stopped by SIGTERM and resumed on two threads; run to half its
+# time.end and resumed to the full one.
+set(RESTART_RUN $<TARGET_FILE:reefsph> run reef-tank ${MPI_SETS_reef-tank} --quiet)
+set(RESTART_DIR "${MPI_RUNS}/reef-tank")
+set(MPI_LAUNCH ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG})
+add_test(NAME restart_settle
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/stop_and_resume.sh" exit4 "${RESTART_DIR}/restart_settle"
+                 "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:reefsph> resume '${RESTART_DIR}/restart_settle' --threads 1 --quiet"
+                 ${RESTART_RUN} --threads 1 --stop-after-steps 40 --out "${RESTART_DIR}/restart_settle")
+add_test(NAME restart_np2_np3
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/stop_and_resume.sh" exit4 "${RESTART_DIR}/restart_np2_np3"
+                 "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:reefsph> resume '${RESTART_DIR}/restart_np2_np3' --threads 1 --quiet"
+                 ${MPI_LAUNCH} 2 --oversubscribe ${RESTART_RUN} --threads 1 --stop-after-steps 150
+                 --out "${RESTART_DIR}/restart_np2_np3")
+add_test(NAME restart_sigterm
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/stop_and_resume.sh" sigterm "${RESTART_DIR}/restart_sigterm"
+                 "$<TARGET_FILE:reefsph> resume '${RESTART_DIR}/restart_sigterm' --threads 2 --quiet"
+                 ${RESTART_RUN} --threads 1 --out "${RESTART_DIR}/restart_sigterm")
+add_test(NAME restart_extend
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/stop_and_resume.sh" exit0 "${RESTART_DIR}/restart_extend"
+                 "$<TARGET_FILE:reefsph> resume '${RESTART_DIR}/restart_extend' --set time.end=0.06 --threads 1 --quiet"
+                 ${RESTART_RUN} --set time.end=0.03 --threads 1 --out "${RESTART_DIR}/restart_extend")
+set_tests_properties(restart_settle restart_np2_np3 PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}"
+                                                               TIMEOUT 300 PROCESSORS 3 LABELS mpi)
+set_tests_properties(restart_sigterm PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 PROCESSORS 2 LABELS mpi
+                                                ENVIRONMENT OMP_WAIT_POLICY=passive)
+set_tests_properties(restart_extend PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 PROCESSORS 1 LABELS mpi)
 add_executable(test_mpi_equivalence test_mpi_equivalence.cpp)
 target_link_libraries(test_mpi_equivalence PRIVATE reefsph_testing reefsph::parallel nlohmann_json::nlohmann_json)
 target_compile_definitions(test_mpi_equivalence PRIVATE REEFSPH_MPI_RUNS="${MPI_RUNS}")

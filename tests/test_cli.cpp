@@ -2,45 +2,21 @@
 // run writes every output file with the documented columns and conserves
 // mass exactly.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <toml++/toml.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "tests/cli_support.hpp"
+
 using namespace std::string_literals;
 
-namespace {
-
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run_env(const std::string& env, const std::string& args) {
-  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + std::string(REEFSPH_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-Result run(const std::string& args) { return run_env("", args); }
-
-std::filesystem::path temp_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("reefsph_cli_" + name + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
-
-}  // namespace
+using reefsph::testing::Result;
+using reefsph::testing::run;
+using reefsph::testing::run_env;
+using reefsph::testing::temp_dir;
 
 TEST(Cli, BadScenesExitTwoAndNameTheKey) {
   const auto dir = temp_dir("bad");

@@ -166,6 +166,29 @@ INSTANTIATE_TEST_SUITE_P(Runs, Equivalence, ::testing::ValuesIn(cases()), [](con
   return s + "_" + name_of(param_info.param);
 });
 
+// A run stopped part-way and resumed from its checkpoint is the run that was
+// not stopped: the same particles in every snapshot, the same rows of every
+// file (none lost, none twice) and the same wave analysis, bit for bit. The
+// checkpoint holds every carried column at full precision and the cell sort
+// restores the storage order from the particles alone, so nothing is
+// approximated; any difference is a lost or stale piece of state.
+class Restart : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Restart, ResumedRunEqualsTheUninterruptedOne) {
+  const std::string scene = "reef-tank", run = GetParam();
+  const auto j = run_json(scene, run);
+  ASSERT_EQ(j.at("status"), "completed") << run;
+  ASSERT_TRUE(j.contains("resumed")) << run << ": run.json records no resume";
+  EXPECT_EQ(j.at("timing").at("steps"), run_json(scene, "serial").at("timing").at("steps"));
+  expect_same_snapshots(scene, run);
+  for (const char* f : {"diagnostics.csv", "gauges.csv", "paddle.csv", "waves.json", "snapshots.xdmf"})
+    EXPECT_EQ(slurp(run_dir(scene, run) / f), slurp(run_dir(scene, "serial") / f)) << run << ": " << f << " differs";
+}
+
+INSTANTIATE_TEST_SUITE_P(Runs, Restart,
+                         ::testing::Values("restart_settle", "restart_np2_np3", "restart_sigterm", "restart_extend"),
+                         [](const auto& param_info) { return param_info.param; });
+
 // The dam-break runs must exercise what the equivalence is about: slab
 // boundaries that moved, and particles that crossed them both ways.
 TEST(Decomposition, DamBreakRunsRebalanceAndMigrateBothWays) {

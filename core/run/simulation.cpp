@@ -18,10 +18,13 @@ Walls make_walls(const Scene& s) {
 }
 }  // namespace
 
-Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading)
+Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, SimState* restored)
     : scene_(scene), domain_(domain), threading_(threading), walls_(make_walls(scene)), scheme_(make_scheme(scene)) {
   dt_ = scene_.dt();
-  state_.particles = fill_water(scene_, walls_, &warnings_);
+  if (restored)
+    state_ = std::move(*restored);
+  else
+    state_.particles = fill_water(scene_, walls_, &warnings_);
   if (state_.particles.size() == 0)
     throw InputError(scene_.source + ": water: the [[water]] regions hold no lattice point at dp = " +
                      toml_text(Value(scene_.particles.dp)) + " m");
@@ -117,15 +120,8 @@ void Simulation::gauge_elevations(std::vector<double>& out) {
   for (std::size_t i = 0; i < out.size() && i < state_.gauge_zero.size(); ++i) out[i] -= state_.gauge_zero[i];
 }
 
-long Simulation::settle() {
-  const auto& st = scene_.settle;
-  if (!st.enabled) return 0;
-  settling_ = true;
-  const double f = 1.0 / (1.0 + dt_ * st.rate);
-  const long steps =
-      run_until(scene_.settle_steps(), [&](long, long) { relax_velocities([f](std::size_t) { return f; }); });
-  settling_ = false;
-  if (st.zero_gauges) {
+void Simulation::end_settling() {
+  if (scene_.settle.zero_gauges) {
     state_.gauge_zero.assign(scene_.gauges.points.size(), 0.0);
     std::vector<double> eta;
     gauge_elevations(eta);
@@ -138,7 +134,6 @@ long Simulation::settle() {
   state_.time = 0.0;
   state_.step = 0;
   state_.paddle = PaddleState{};
-  return steps;
 }
 
 void Simulation::damp() {

@@ -43,7 +43,11 @@ struct Diagnostics {
 class Simulation {
  public:
   /// Builds the walls, the initial lattice and the cell grid from the scene.
-  Simulation(const Scene& scene, Domain& domain, Threading threading);
+  /// With `restored` (a checkpoint's state, every particle of the run, in
+  /// any order), starts from it instead of the lattice: the domain keeps its
+  /// share and the cell sort restores the storage order, which depends only
+  /// on the particles, so the run continues exactly as it would have.
+  Simulation(const Scene& scene, Domain& domain, Threading threading, SimState* restored = nullptr);
 
   /// One time step; throws InstabilityError when a check fails.
   void step();
@@ -65,7 +69,26 @@ class Simulation {
   /// still and every velocity relaxed, for settle.time; then (zero_gauges)
   /// the gauges' and eta_0's readings become their zeros, and time, step and
   /// the paddle state start again from 0. Returns the steps taken.
-  long settle();
+  long settle() {
+    return settle([] {});
+  }
+  /// The same, calling after_step() after each step (a checkpoint's chance);
+  /// a state restored in the middle of the phase continues it.
+  template <class AfterStep>
+  long settle(AfterStep&& after_step) {
+    if (!scene_.settle.enabled) return 0;
+    settling_ = true;
+    const double f = 1.0 / (1.0 + dt_ * scene_.settle.rate);
+    const long steps = run_until(scene_.settle_steps(), [&](long, long) {
+      relax_velocities([f](std::size_t) { return f; });
+      after_step();
+    });
+    settling_ = false;
+    end_settling();
+    return steps;
+  }
+  /// Whether settle() is under way (what a checkpoint records as its phase).
+  bool settling() const { return settling_; }
   /// Check NaN, density, speed, domain and wall loss; throws InstabilityError.
   void check_health();
 
@@ -124,6 +147,8 @@ class Simulation {
   void drive_paddle();
   /// The [damping] zone.
   void damp();
+  /// The end of settle(): zero the gauges, restart time, step and paddle.
+  void end_settling();
   /// v <- factor(i) v for every owned particle i, on the integration
   /// velocities of both schemes (v, and the leap-frog half-step velocity);
   /// a factor of 1 leaves a particle exactly as it was. Serves the damping

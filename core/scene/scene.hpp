@@ -28,8 +28,10 @@ struct TimeParams {
 
 /// [output]
 struct OutputParams {
-  double snapshot_interval = 0.0;     // s; 0 writes only the first and last state
-  double diagnostics_interval = 0.0;  // s; 0 = every step
+  double snapshot_interval = 0.0;         // s; 0 writes only the first and last state
+  double diagnostics_interval = 0.0;      // s; 0 = every step
+  double checkpoint_interval = 0.0;       // simulated s between checkpoints; 0: none by simulated time
+  double checkpoint_wall_interval = 0.0;  // wall-clock s between checkpoints; 0: none by the clock
   static const std::vector<Key<OutputParams>>& keys();
 };
 

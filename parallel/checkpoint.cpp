@@ -1,0 +1,213 @@
+/// \file checkpoint.cpp
+#include "parallel/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <array>
+#include <stdexcept>
+
+#include "parallel/h5_util.hpp"
+
+namespace reefsph {
+
+namespace {
+
+using h5::check;
+using h5::hold;
+using PS = ParticleSet<2>;
+
+constexpr const char* kFormat = "reefsph checkpoint 1";
+constexpr const char* kColumns[] = {"x",       "y",   "vx", "vy", "ax",   "ay",       "vx_half",
+                                    "vy_half", "rho", "p",  "m",  "drho", "rho_half", "work"};
+static_assert(std::size(kColumns) == PS::kNumCarried, "a name for every carried column");
+
+void write_scalar(hid_t where, const char* name, hid_t type, const void* value, std::size_t n = 1) {
+  const hsize_t dims[1] = {n};
+  const H5Handle sp = hold(n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, dims, nullptr), H5Sclose, "H5Screate");
+  const H5Handle a = hold(H5Acreate2(where, name, type, sp.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, name);
+  check(H5Awrite(a.get(), type, value), std::string("writing ") + name);
+}
+
+void read_scalar(hid_t where, const char* name, hid_t type, void* value) {
+  const H5Handle a = hold(H5Aopen(where, name, H5P_DEFAULT), H5Aclose, std::string("opening ") + name);
+  check(H5Aread(a.get(), type, value), std::string("reading ") + name);
+}
+
+/// A whole dataset of `type`; `n` its number of values.
+template <class T>
+std::vector<T> read_all(hid_t file, const std::string& path, hid_t type) {
+  const H5Handle ds = hold(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose, "opening " + path);
+  const H5Handle sp = hold(H5Dget_space(ds.get()), H5Sclose, "H5Dget_space");
+  const auto n = H5Sget_simple_extent_npoints(sp.get());
+  if (n < 0) throw std::runtime_error("HDF5: " + path + ": no extent");
+  std::vector<T> v(static_cast<std::size_t>(n));
+  if (n > 0) check(H5Dread(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "reading " + path);
+  return v;
+}
+
+Checkpoint read_one(const std::filesystem::path& path) {
+  Checkpoint ck;
+  ck.file = path;
+  const std::string p = path.string();
+  const H5Handle file = hold(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + p);
+  if (h5::read_string_attribute(file.get(), "format") != kFormat) throw std::runtime_error("not a reefsph checkpoint");
+  const auto id = read_all<std::uint64_t>(file.get(), "/particles/id", H5T_NATIVE_UINT64);
+  PS& ps = ck.state.particles;
+  ps.resize(id.size());
+  ps.set_owned(id.size());
+  std::copy(id.begin(), id.end(), ps.id().begin());
+  for (int c = 0; c < PS::kNumCarried; ++c) {
+    const auto col = read_all<double>(file.get(), std::string("/particles/") + kColumns[c], H5T_NATIVE_DOUBLE);
+    if (col.size() != id.size()) throw std::runtime_error(std::string("/particles/") + kColumns[c] + ": wrong length");
+    std::copy(col.begin(), col.end(), ps.col(c).begin());
+  }
+  const H5Handle st = hold(H5Gopen2(file.get(), "/state", H5P_DEFAULT), H5Gclose, "opening /state");
+  SimState& s = ck.state;
+  read_scalar(st.get(), "time", H5T_NATIVE_DOUBLE, &s.time);
+  read_scalar(st.get(), "step", H5T_NATIVE_LONG, &s.step);
+  std::array<double, 4> pd{};
+  read_scalar(st.get(), "paddle", H5T_NATIVE_DOUBLE, pd.data());
+  s.paddle = {pd[0], pd[1], pd[2], pd[3]};
+  read_scalar(st.get(), "eta0_zero", H5T_NATIVE_DOUBLE, &s.eta0_zero);
+  s.gauge_zero = read_all<double>(file.get(), "/state/gauge_zero", H5T_NATIVE_DOUBLE);
+  ck.gauge_times = read_all<double>(file.get(), "/gauges/times", H5T_NATIVE_DOUBLE);
+  const auto elevation = read_all<double>(file.get(), "/gauges/elevation", H5T_NATIVE_DOUBLE);
+  long gauges = 0;
+  read_scalar(file.get(), "gauges", H5T_NATIVE_LONG, &gauges);
+  const std::size_t samples = ck.gauge_times.size();
+  if (gauges < 0 || elevation.size() != samples * static_cast<std::size_t>(gauges))
+    throw std::runtime_error("/gauges/elevation: wrong length");
+  ck.gauge_records.assign(static_cast<std::size_t>(gauges), std::vector<double>(samples));
+  for (std::size_t t = 0; t < samples; ++t)
+    for (std::size_t g = 0; g < ck.gauge_records.size(); ++g)
+      ck.gauge_records[g][t] = elevation[t * ck.gauge_records.size() + g];
+  const auto meta = read_all<char>(file.get(), "/meta", H5T_NATIVE_CHAR);
+  ck.meta.assign(meta.begin(), meta.end());
+  return ck;
+}
+
+}  // namespace
+
+const char* column_name(int c) { return kColumns[c]; }
+
+CheckpointWriter::CheckpointWriter(const std::filesystem::path& dir, MPI_Comm comm)
+    : dir_(dir), access_(H5P_DEFAULT, nullptr), transfer_(H5P_DEFAULT, nullptr), comm_(comm) {
+  if (comm_ != MPI_COMM_NULL) {
+    MPI_Comm_rank(comm_, &rank_);
+    access_ = hold(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate");
+    check(H5Pset_fapl_mpio(access_.get(), comm_, MPI_INFO_NULL), "H5Pset_fapl_mpio");
+    transfer_ = hold(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "H5Pcreate");
+    check(H5Pset_dxpl_mpio(transfer_.get(), H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
+  }
+}
+
+CheckpointWriter::~CheckpointWriter() = default;
+
+void CheckpointWriter::write(const SimState& s, const std::string& local_meta, const std::vector<double>& times,
+                             const std::vector<std::vector<double>>& records) {
+  // The record is rank 0's (its clock readings differ from the others'):
+  // every rank must create the same datasets, of the same sizes.
+  std::string meta = local_meta;
+  h5::broadcast_text(meta, comm_);
+  const PS& ps = s.particles;
+  const std::size_t n = ps.owned();
+  h5::Rows rows{n, 0};
+  if (comm_ != MPI_COMM_NULL) {
+    unsigned long local = n, before = 0, all = 0;
+    MPI_Exscan(&local, &before, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm_);
+    MPI_Allreduce(&local, &all, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm_);
+    rows = {all, rank_ == 0 ? 0 : before};
+  }
+  // What only rank 0 writes: the same on every rank.
+  const bool lead = rank_ == 0;
+  auto lead_rows = [&](std::size_t count) { return std::pair{h5::Rows{count, 0}, lead ? count : std::size_t{0}}; };
+
+  const auto tmp = dir_ / "checkpoint.h5.tmp";
+  try {
+    const std::string path = tmp.string();
+    H5Handle file =
+        hold(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access_.get()), H5Fclose, "creating " + path);
+    h5::write_string_attribute(file.get(), "format", kFormat);
+    const long gauges = static_cast<long>(records.size());
+    write_scalar(file.get(), "gauges", H5T_NATIVE_LONG, &gauges);
+    {
+      const H5Handle g = hold(H5Gcreate2(file.get(), "/particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                              "creating /particles");
+      for (int c = 0; c < PS::kNumCarried; ++c)
+        h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_DOUBLE, ps.data(c), n, 1, rows, transfer_.get());
+      h5::write_rows(g.get(), "id", H5T_NATIVE_UINT64, ps.id().data(), n, 1, rows, transfer_.get());
+    }
+    {
+      const H5Handle g =
+          hold(H5Gcreate2(file.get(), "/state", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "creating /state");
+      write_scalar(g.get(), "time", H5T_NATIVE_DOUBLE, &s.time);
+      write_scalar(g.get(), "step", H5T_NATIVE_LONG, &s.step);
+      const std::array<double, 4> pd{s.paddle.x, s.paddle.v, s.paddle.eta_d, s.paddle.eta_0};
+      write_scalar(g.get(), "paddle", H5T_NATIVE_DOUBLE, pd.data(), pd.size());
+      write_scalar(g.get(), "eta0_zero", H5T_NATIVE_DOUBLE, &s.eta0_zero);
+      const auto [r, k] = lead_rows(s.gauge_zero.size());
+      h5::write_rows(g.get(), "gauge_zero", H5T_NATIVE_DOUBLE, s.gauge_zero.data(), k, 1, r, transfer_.get());
+    }
+    {
+      const H5Handle g =
+          hold(H5Gcreate2(file.get(), "/gauges", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "creating /gauges");
+      const auto [r, k] = lead_rows(times.size());
+      h5::write_rows(g.get(), "times", H5T_NATIVE_DOUBLE, times.data(), k, 1, r, transfer_.get());
+      std::vector<double> elevation(lead ? times.size() * records.size() : 0);
+      if (lead)
+        for (std::size_t t = 0; t < times.size(); ++t)
+          for (std::size_t i = 0; i < records.size(); ++i) elevation[t * records.size() + i] = records[i].at(t);
+      const std::size_t cols = std::max<std::size_t>(records.size(), 1);
+      h5::write_rows(g.get(), "elevation", H5T_NATIVE_DOUBLE, elevation.data(), records.empty() ? 0 : k, cols,
+                     records.empty() ? h5::Rows{0, 0} : r, transfer_.get());
+    }
+    const auto [r, k] = lead_rows(meta.size());
+    h5::write_rows(file.get(), "meta", H5T_NATIVE_CHAR, meta.data(), k, 1, r, transfer_.get());
+    check(file.close(), "closing " + path);
+  } catch (const std::exception& e) {
+    // A full disk or an unwritable folder: the last complete checkpoint
+    // stays as it was, and no half-written temporary is left beside it.
+    std::error_code ec;
+    if (lead) std::filesystem::remove(tmp, ec);
+    throw std::runtime_error(std::string("writing the checkpoint ") + tmp.string() + ": " + e.what() +
+                             " (the previous checkpoint is kept)");
+  }
+  if (comm_ != MPI_COMM_NULL) MPI_Barrier(comm_);
+  if (lead) {
+    // On disk before the rename, so that the name never points at a file a
+    // power loss could leave half-written.
+    if (const int fd = ::open(tmp.c_str(), O_RDONLY); fd >= 0) {
+      ::fsync(fd);
+      ::close(fd);
+    }
+    const auto latest = dir_ / "checkpoint.h5";
+    if (std::filesystem::exists(latest)) std::filesystem::rename(latest, dir_ / "checkpoint.prev.h5");
+    std::filesystem::rename(tmp, latest);
+  }
+  if (comm_ != MPI_COMM_NULL) MPI_Barrier(comm_);
+}
+
+std::optional<Checkpoint> read_checkpoint(const std::filesystem::path& dir, std::string& why) {
+  why.clear();
+  // The reasons are collected here; HDF5's own error stack would only repeat
+  // them on stderr.
+  const h5::QuietErrors quiet;
+  std::optional<Checkpoint> found;
+  for (const char* name : {"checkpoint.h5", "checkpoint.prev.h5"}) {
+    const auto path = dir / name;
+    if (!std::filesystem::exists(path)) {
+      why += (why.empty() ? "" : "; ") + path.string() + ": not there";
+      continue;
+    }
+    try {
+      found = read_one(path);
+      break;
+    } catch (const std::exception& e) {
+      why += (why.empty() ? "" : "; ") + path.string() + ": " + e.what();
+    }
+  }
+  return found;
+}
+
+}  // namespace reefsph

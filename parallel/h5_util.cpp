@@ -1,0 +1,67 @@
+/// \file h5_util.cpp
+#include "parallel/h5_util.hpp"
+
+#include <stdexcept>
+#include <vector>
+
+namespace reefsph::h5 {
+
+void check(herr_t e, const std::string& what) {
+  if (e < 0) throw std::runtime_error("HDF5: " + what + " failed");
+}
+
+H5Handle hold(hid_t id, herr_t (*closer)(hid_t), const std::string& what) {
+  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  return H5Handle(id, closer);
+}
+
+void write_rows(hid_t where, const std::string& name, hid_t type, const void* data, std::size_t n, std::size_t cols,
+                const Rows& rows, hid_t transfer) {
+  const int rank = cols == 1 ? 1 : 2;
+  hsize_t dims[2] = {rows.total, cols};
+  const H5Handle file_space = hold(H5Screate_simple(rank, dims, nullptr), H5Sclose, "H5Screate_simple");
+  const H5Handle ds =
+      hold(H5Dcreate2(where, name.c_str(), type, file_space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+           "creating dataset " + name);
+  hsize_t start[2] = {rows.offset, 0}, count[2] = {n, cols};
+  const H5Handle mem_space = hold(H5Screate_simple(rank, count, nullptr), H5Sclose, "H5Screate_simple");
+  if (n > 0) {
+    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), "H5Sselect_hyperslab");
+  } else {
+    H5Sselect_none(file_space.get());
+    H5Sselect_none(mem_space.get());
+  }
+  if (rows.total > 0)
+    check(H5Dwrite(ds.get(), type, mem_space.get(), file_space.get(), transfer, data), "H5Dwrite " + name);
+}
+
+void write_string_attribute(hid_t where, const std::string& name, const std::string& text) {
+  const H5Handle type = hold(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
+  check(H5Tset_size(type.get(), text.empty() ? 1 : text.size()), "H5Tset_size");
+  const H5Handle sp = hold(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
+  const H5Handle a = hold(H5Acreate2(where, name.c_str(), type.get(), sp.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                          "creating " + name);
+  const std::string padded = text.empty() ? std::string(1, '\0') : text;
+  check(H5Awrite(a.get(), type.get(), padded.data()), "writing " + name);
+}
+
+std::string read_string_attribute(hid_t where, const std::string& name) {
+  const H5Handle a = hold(H5Aopen(where, name.c_str(), H5P_DEFAULT), H5Aclose, "opening attribute " + name);
+  const H5Handle type = hold(H5Aget_type(a.get()), H5Tclose, "H5Aget_type");
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
+    throw std::runtime_error("HDF5: attribute " + name + " is not a fixed-length string");
+  const std::size_t size = H5Tget_size(type.get());
+  std::vector<char> buf(size + 1, '\0');
+  check(H5Aread(a.get(), type.get(), buf.data()), "reading " + name);
+  return std::string(buf.data());
+}
+
+void broadcast_text(std::string& text, MPI_Comm comm) {
+  if (comm == MPI_COMM_NULL) return;
+  unsigned long size = text.size();
+  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG, 0, comm);
+  text.resize(size);
+  MPI_Bcast(text.data(), static_cast<int>(size), MPI_CHAR, 0, comm);
+}
+
+}  // namespace reefsph::h5

@@ -1,0 +1,65 @@
+/// \file h5_util.hpp
+/// The few HDF5 calls the snapshot writer and the checkpoint share: failures
+/// as exceptions naming the call, identifiers held by H5Handle (so every path
+/// out of a write closes what it opened), and one writer of a block of rows
+/// that every rank of a parallel run calls collectively.
+#pragma once
+
+#include <hdf5.h>
+#include <mpi.h>
+
+#include <string>
+
+#include "parallel/h5_handle.hpp"
+
+namespace reefsph::h5 {
+
+static_assert(sizeof(hid_t) == sizeof(H5Handle::Id), "H5Handle holds a hid_t");
+
+/// Throws std::runtime_error("HDF5: <what> failed") when e < 0.
+void check(herr_t e, const std::string& what);
+/// `id` held by a handle that closes it with `closer`; a negative id (the
+/// call failed) throws, naming `what`.
+H5Handle hold(hid_t id, herr_t (*closer)(hid_t), const std::string& what);
+
+/// Where this rank's rows go in a dataset written by every rank: `total`
+/// rows in all, this rank's from `offset`.
+struct Rows {
+  unsigned long long total = 0, offset = 0;
+};
+
+/// Create dataset `name` in `where` of rows.total rows of `cols` values (1: a
+/// vector) and write this rank's `n` rows from `data` at rows.offset. In a
+/// parallel run every rank calls it (collective create and write, `transfer`
+/// the collective transfer list), a rank without rows with an empty
+/// selection.
+void write_rows(hid_t where, const std::string& name, hid_t type, const void* data, std::size_t n, std::size_t cols,
+                const Rows& rows, hid_t transfer);
+
+/// While one lives, HDF5 prints no error stack of its own: for calls whose
+/// failure the caller handles (a fallback, or an exception that says it).
+class QuietErrors {
+ public:
+  QuietErrors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietErrors(const QuietErrors&) = delete;
+  QuietErrors& operator=(const QuietErrors&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+/// A scalar string attribute `name` on `where`.
+void write_string_attribute(hid_t where, const std::string& name, const std::string& text);
+/// The string attribute `name` of `where`.
+std::string read_string_attribute(hid_t where, const std::string& name);
+
+/// Rank 0's `text` on every rank of `comm` (collective; nothing with
+/// MPI_COMM_NULL): what the ranks of a parallel write must agree on.
+void broadcast_text(std::string& text, MPI_Comm comm);
+
+}  // namespace reefsph::h5

@@ -1,0 +1,118 @@
+// Checkpoints through the reefsph program: an output folder holding a run
+// is not overwritten without --force; a resume must be the same scene; a
+// damaged latest checkpoint falls back to the one before it and still gives
+// the uninterrupted run's rows; a complete run has nothing to resume. (The
+// bitwise restart equivalence of particles and every file, serial and over
+// ranks, is in test_mpi_equivalence.)
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "tests/cli_support.hpp"
+
+namespace {
+
+using reefsph::testing::Result;
+using reefsph::testing::run;
+using reefsph::testing::slurp;
+using reefsph::testing::temp_dir;
+namespace fs = std::filesystem;
+
+// 220 steps of the dam break (dt = 9.125e-6 s), a row every 5 steps, a
+// checkpoint every 44: small enough for a unit test, long enough for two
+// checkpoints before a stop at step 100.
+const std::string kRun =
+    "run dam-break --quiet --threads 1 --set time.end=0.002 --set output.diagnostics_interval=0.00004 "
+    "--set output.snapshot_interval=0.0008 --set output.checkpoint_interval=0.0004";
+
+}  // namespace
+
+TEST(Checkpoint, PreviousRunIsKeptUnlessForced) {
+  const auto dir = temp_dir("force");
+  ASSERT_EQ(run(kRun + " --out " + dir.string()).code, 0);
+  const std::string before = slurp(dir / "run.json");
+  const Result again = run(kRun + " --out " + dir.string());
+  EXPECT_EQ(again.code, 2) << again.output;
+  EXPECT_NE(again.output.find("holds a previous run"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("--force"), std::string::npos) << again.output;
+  EXPECT_EQ(slurp(dir / "run.json"), before) << "a refused run must leave the previous one as it was";
+  // --force starts afresh: a checkpoint left from the previous run (here its
+  // older one) must not survive to be resumed from later.
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.prev.h5"));
+  const Result forced = run(kRun + " --set time.end=0.0002 --force --out " + dir.string());
+  EXPECT_EQ(forced.code, 0) << forced.output;
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.prev.h5"));
+  EXPECT_TRUE(fs::exists(dir / "checkpoint.h5"));
+}
+
+TEST(Checkpoint, ResumeMustBeTheSameScene) {
+  const auto dir = temp_dir("mismatch");
+  const Result stop = run(kRun + " --stop-after-steps 100 --out " + dir.string());
+  ASSERT_EQ(stop.code, 4) << stop.output;
+  EXPECT_NE(stop.output.find("reefsph resume " + dir.string()), std::string::npos) << stop.output;
+  const std::string diag = slurp(dir / "diagnostics.csv");
+  for (const std::string& change : {"--set fluid.c0=40", "--set particles.dp=0.01"}) {
+    const Result r = run("resume " + dir.string() + " --quiet " + change);
+    EXPECT_EQ(r.code, 2) << r.output;
+    const std::string key = change.substr(6, change.find('=') - 6);
+    EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
+    EXPECT_EQ(slurp(dir / "diagnostics.csv"), diag) << "a refused resume must not touch the files";
+  }
+  // `run SCENE --resume DIR` with the scene it had continues it.
+  const Result r = run(kRun + " --resume " + dir.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  const Result earlier = run("resume " + dir.string() + " --set time.end=0.001");
+  EXPECT_EQ(earlier.code, 2) << "a time.end before the checkpoint: " << earlier.output;
+}
+
+TEST(Checkpoint, DamagedLatestCheckpointFallsBackToThePreviousOne) {
+  const auto full = temp_dir("whole"), cut = temp_dir("damaged");
+  ASSERT_EQ(run(kRun + " --out " + full.string()).code, 0);
+  // Stopped at step 100: checkpoints at steps 88 (the previous) and 100.
+  ASSERT_EQ(run(kRun + " --stop-after-steps 100 --out " + cut.string()).code, 4);
+  ASSERT_TRUE(fs::exists(cut / "checkpoint.prev.h5"));
+  std::ofstream(cut / "checkpoint.h5", std::ios::trunc) << "not HDF5: a disk that failed mid-write";
+  const Result r = run("resume " + cut.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  // Resumed from step 88, with the rows after it cut away and written again:
+  // the same bytes as the run that was never stopped.
+  EXPECT_EQ(slurp(cut / "diagnostics.csv"), slurp(full / "diagnostics.csv"));
+  EXPECT_EQ(slurp(cut / "snapshots.xdmf"), slurp(full / "snapshots.xdmf"));
+}
+
+TEST(Checkpoint, NothingToResume) {
+  const auto dir = temp_dir("nothing");
+  const Result none = run("resume " + dir.string());
+  EXPECT_EQ(none.code, 2) << none.output;
+  EXPECT_NE(none.output.find("no checkpoint"), std::string::npos) << none.output;
+  EXPECT_EQ(run("resume " + (dir / "absent").string()).code, 2);
+  ASSERT_EQ(run(kRun + " --out " + dir.string()).code, 0);
+  const std::string diag = slurp(dir / "diagnostics.csv");
+  const Result done = run("resume " + dir.string());
+  EXPECT_EQ(done.code, 0) << done.output;
+  EXPECT_NE(done.output.find("nothing to resume"), std::string::npos) << done.output;
+  EXPECT_EQ(slurp(dir / "diagnostics.csv"), diag);
+}
+
+TEST(Checkpoint, WriteFailureKeepsTheLastCheckpoint) {
+  // A file-size limit of 4,000 KiB (ulimit -f) makes the snapshot file's
+  // write fail part-way (near step 120, after checkpoints at steps 44 and
+  // 88), as a full disk would (ENOSPC and EFBIG reach the
+  // run alike): the run must stop with a message naming the complete
+  // checkpoint it can resume from, and the resume, without the limit, must
+  // give the uninterrupted run's rows and snapshots.
+  const auto full = temp_dir("unlimited"), cut = temp_dir("limited");
+  const std::string dense = kRun + " --set output.snapshot_interval=0.00005";
+  ASSERT_EQ(run(dense + " --out " + full.string()).code, 0);
+  const Result r = reefsph::testing::run_shell("ulimit -f 4000; exec", dense + " --out " + cut.string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("the last checkpoint"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reefsph resume " + cut.string()), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(cut / "checkpoint.h5.tmp"));
+  const Result resumed = run("resume " + cut.string() + " --quiet");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_EQ(slurp(cut / "diagnostics.csv"), slurp(full / "diagnostics.csv"));
+  EXPECT_EQ(slurp(cut / "snapshots.xdmf"), slurp(full / "snapshots.xdmf"));
+}
