@@ -120,6 +120,7 @@ std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_ov
     double h_over_dp, H_over_dp, loss;
     const char* source;
   } table[] = {
+      {"delta-plus", 2.5, 5.1, 0.0066, "long flume, 10 wavelengths (perf/waves.md)"},
       {"delta-plus", 2.0, 5.1, 0.0167, "long flume, 10 wavelengths (perf/waves.md)"},
       {"delta-plus", 2.0, 8.0, 0.041, "CI flume, 1 wavelength (perf/waves.md)"},
       {"delta-plus", 2.0, 10.0, 0.026, "CI flume, 1 wavelength (perf/waves.md)"},
