@@ -263,7 +263,9 @@ int main(int argc, char** argv) {
     opt.max_wall_seconds = max_wall;
     // A scene file by its absolute path, so that `reefsph resume` finds it
     // from any working folder; a built-in scene by its name.
-    opt.scene_argument = std::filesystem::is_regular_file(scene) ? std::filesystem::absolute(scene).string() : scene;
+    opt.scene_argument = !find_builtin(scene) && std::filesystem::is_regular_file(scene)
+                             ? std::filesystem::absolute(scene).string()
+                             : scene;
     opt.sets = all_sets;
     for (int i = 0; i < argc; ++i) opt.command_line += (i ? " " : "") + std::string(argv[i]);
     omp_set_num_threads(threads);

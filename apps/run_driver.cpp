@@ -16,6 +16,7 @@
 #include <span>
 #include <sstream>
 
+#include "apps/fault_injection.hpp"
 #include "apps/run_outputs.hpp"
 #include "apps/scene_report.hpp"
 #include "apps/stop_signals.hpp"
@@ -149,6 +150,7 @@ class RunDriver {
   double settle_wall_before_ = 0.0;
   Clock::time_point started_ = Clock::now(), last_checkpoint_ = Clock::now(), run_started_ = Clock::now();
   bool in_run_ = false;
+  InjectedFault fault_;
   long last_checkpoint_step_ = -1;  // none written by this invocation
   double last_checkpoint_time_ = 0.0;
 
@@ -176,6 +178,8 @@ class RunDriver {
   void after_any_step(const char* phase, bool checkpoint_due_by_time);
   int stopped(const StopRequested& s);
   int unstable(const InstabilityError& e, const char* when);
+  /// unstable.h5 (collective).
+  void write_unstable_state();
 };
 
 void RunDriver::start_run_json() {
@@ -223,6 +227,7 @@ void RunDriver::start_run_json() {
 }
 
 void RunDriver::checkpoint(const char* phase) {
+  sim_->check_health();  // a checkpoint holds nothing non-finite
   nlohmann::ordered_json m;
   m["format"] = 1;
   m["code_version"] = code_version();
@@ -299,7 +304,20 @@ int RunDriver::stopped(const StopRequested& s) {
   return kStopped;
 }
 
+void RunDriver::write_unstable_state() {
+  // The state the run stopped in, for inspection, beside the results (which
+  // the health check keeps free of it): unstable.h5 and unstable.xdmf.
+  try {
+    session_.make_snapshot_writer(opt_.out, std::nullopt, "unstable")->write(sim_->state());
+    run_["outputs"].push_back("unstable.h5");
+    run_["outputs"].push_back("unstable.xdmf");
+  } catch (const std::exception& w) {
+    run_["unstable_state_error"] = w.what();
+  }
+}
+
 int RunDriver::unstable(const InstabilityError& e, const char* when) {
+  write_unstable_state();
   run_["status"] = "unstable";
   run_["message"] = std::string(when) + e.what();
   run_["finished"] = utc_now();
@@ -309,6 +327,7 @@ int RunDriver::unstable(const InstabilityError& e, const char* when) {
 }
 
 int RunDriver::run_steps() {
+  fault_ = InjectedFault::from_environment();
   const bool fresh = resume_ == nullptr;
   const std::string phase0 = fresh ? "settle" : resume_->meta.at("phase").get<std::string>();
   if (!fresh && phase0 == "run" && resume_->checkpoint.state.step >= sc_.steps()) {
@@ -396,10 +415,15 @@ int RunDriver::run_steps() {
   try {
     sim_->run_until(sc_.steps(), [&](long done, long total) {
       const bool last = done == total;
+      fault_.apply(*sim_, domain_.rank());
       const bool diag = due(sc_.output.diagnostics_interval, next_diag_);
-      if (diag) write_diagnostics();
-      if (due(sc_.gauges.interval, next_gauge_)) waves_->write(*sim_);
+      const bool gauge = due(sc_.gauges.interval, next_gauge_);
       const bool snap = sc_.output.snapshot_interval > 0.0 && due(sc_.output.snapshot_interval, next_snap_);
+      // Between the checks every limits.check_interval steps, a step that
+      // writes a row is checked first: nothing non-finite reaches a file.
+      if (diag || gauge || snap || last) sim_->check_health();
+      if (diag) write_diagnostics();
+      if (gauge) waves_->write(*sim_);
       if (snap) snaps_->write(sim_->state());
       // The checkpoint holds the rows due by the schedule; the end's extra
       // rows follow it, so that a longer resumed run drops them.
@@ -424,6 +448,7 @@ int RunDriver::run_steps() {
     code = kUnstable;
     message = e.what();
     if (writer_) std::cerr << "reefsph: " << message << "\n";
+    write_unstable_state();
   } catch (const StopRequested& s) {
     return stopped(s);
   }

@@ -47,8 +47,9 @@ std::unique_ptr<Domain> MpiSession::make_domain(const Scene& scene) const {
 }
 
 std::unique_ptr<SnapshotWriter> MpiSession::make_snapshot_writer(const std::filesystem::path& dir,
-                                                                 std::optional<std::size_t> resume_from) const {
-  return std::make_unique<SnapshotWriter>(dir, active_ ? MPI_COMM_WORLD : MPI_COMM_NULL, resume_from);
+                                                                 std::optional<std::size_t> resume_from,
+                                                                 const std::string& stem) const {
+  return std::make_unique<SnapshotWriter>(dir, active_ ? MPI_COMM_WORLD : MPI_COMM_NULL, resume_from, stem);
 }
 
 std::unique_ptr<CheckpointWriter> MpiSession::make_checkpoint_writer(const std::filesystem::path& dir) const {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "core/run/domain.hpp"
 #include "core/scene/scene.hpp"
@@ -38,8 +39,10 @@ class MpiSession {
   /// of the launch when active, else by this process alone.
   /// With `resume_from`, the existing file continued after its first
   /// *resume_from snapshots.
+  /// `stem` names the files (snapshot_writer.hpp).
   std::unique_ptr<SnapshotWriter> make_snapshot_writer(const std::filesystem::path& dir,
-                                                       std::optional<std::size_t> resume_from = {}) const;
+                                                       std::optional<std::size_t> resume_from = {},
+                                                       const std::string& stem = "snapshots") const;
   /// The run's checkpoints in `dir`, written like its snapshots.
   std::unique_ptr<CheckpointWriter> make_checkpoint_writer(const std::filesystem::path& dir) const;
   /// End every process of the launch (an error on some processes only).

@@ -18,8 +18,9 @@ void SnapshotWriter::write_dataset(std::int64_t where, const char* name, std::in
   h5::write_rows(where, name, type, data, n, cols, {total_, offset_}, transfer_.get());
 }
 
-SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm, std::optional<std::size_t> resume_from)
-    : dir_(dir), access_(H5P_DEFAULT, nullptr), transfer_(H5P_DEFAULT, nullptr), comm_(comm) {
+SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm, std::optional<std::size_t> resume_from,
+                               std::string stem)
+    : dir_(dir), stem_(std::move(stem)), access_(H5P_DEFAULT, nullptr), transfer_(H5P_DEFAULT, nullptr), comm_(comm) {
   if (comm_ != MPI_COMM_NULL) {
     MPI_Comm_rank(comm_, &rank_);
     access_ = hold(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate");
@@ -31,7 +32,7 @@ SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm, 
     reopen(*resume_from);
     return;
   }
-  const auto path = (dir_ / "snapshots.h5").string();
+  const auto path = (dir_ / (stem_ + ".h5")).string();
   H5Handle file =
       hold(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access_.get()), H5Fclose, "creating " + path);
   hold(H5Gcreate2(file.get(), "/snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "creating /snapshots");
@@ -107,7 +108,7 @@ void rebuild(const std::filesystem::path& path, std::size_t keep) {
 }  // namespace
 
 void SnapshotWriter::reopen(std::size_t keep) {
-  const auto path = dir_ / "snapshots.h5";
+  const auto path = dir_ / (stem_ + ".h5");
   const std::string p = path.string();
   // Rank 0 alone puts the file right; the others wait for its word.
   std::string failure;
@@ -167,7 +168,7 @@ void SnapshotWriter::write(const SimState& st) {
   char name[32];
   std::snprintf(name, sizeof name, "%06zu", entries_.size());
   const std::string group = std::string("/snapshots/") + name;
-  const auto path = (dir_ / "snapshots.h5").string();
+  const auto path = (dir_ / (stem_ + ".h5")).string();
   H5Handle file = hold(H5Fopen(path.c_str(), H5F_ACC_RDWR, access_.get()), H5Fclose, "reopening " + path);
   H5Handle g =
       hold(H5Gcreate2(file.get(), group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "creating " + group);
@@ -206,7 +207,7 @@ void SnapshotWriter::write(const SimState& st) {
 }
 
 void SnapshotWriter::write_xdmf() const {
-  const auto tmp = dir_ / "snapshots.xdmf.tmp";
+  const auto tmp = dir_ / (stem_ + ".xdmf.tmp");
   {
     std::ofstream o(tmp);
     o.precision(17);
@@ -216,13 +217,13 @@ void SnapshotWriter::write_xdmf() const {
       const std::string n = std::to_string(e.n);
       auto item = [&](const std::string& ds, const std::string& dims, const char* type, int prec) {
         o << "     <DataItem Dimensions=\"" << dims << "\" NumberType=\"" << type << "\" Precision=\"" << prec
-          << "\" Format=\"HDF\">snapshots.h5:" << e.group << "/" << ds << "</DataItem>\n";
+          << "\" Format=\"HDF\">" << stem_ << ".h5:" << e.group << "/" << ds << "</DataItem>\n";
       };
       o << "   <Grid Name=\"" << e.group.substr(e.group.rfind('/') + 1) << "\" GridType=\"Uniform\">\n"
         << "    <Time Value=\"" << e.time << "\"/>\n"
         << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n"
-        << "     <DataItem Dimensions=\"" << n
-        << "\" NumberType=\"UInt\" Precision=\"8\" Format=\"HDF\">snapshots.h5:/vertices_" << n << "</DataItem>\n"
+        << "     <DataItem Dimensions=\"" << n << "\" NumberType=\"UInt\" Precision=\"8\" Format=\"HDF\">" << stem_
+        << ".h5:/vertices_" << n << "</DataItem>\n"
         << "    </Topology>\n"
         << "    <Geometry GeometryType=\"XY\">\n";
       item("position", n + " 2", "Float", 8);
@@ -244,7 +245,7 @@ void SnapshotWriter::write_xdmf() const {
       throw std::runtime_error("cannot write " + tmp.string() + " (disk full?)");
     }
   }
-  std::filesystem::rename(tmp, dir_ / "snapshots.xdmf");
+  std::filesystem::rename(tmp, dir_ / (stem_ + ".xdmf"));
 }
 
 }  // namespace reefsph

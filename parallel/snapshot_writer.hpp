@@ -35,7 +35,10 @@ class SnapshotWriter {
   /// existing file instead, keeps its first `*resume_from` snapshots, removes
   /// any later ones (written after the checkpoint the run resumes from) and
   /// appends after them.
-  SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm, std::optional<std::size_t> resume_from = {});
+  /// `stem` names the two files (STEM.h5, STEM.xdmf): "unstable" for the
+  /// state a run stopped in.
+  SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm, std::optional<std::size_t> resume_from = {},
+                 std::string stem = "snapshots");
   ~SnapshotWriter();
   SnapshotWriter(const SnapshotWriter&) = delete;
   SnapshotWriter& operator=(const SnapshotWriter&) = delete;
@@ -56,6 +59,7 @@ class SnapshotWriter {
     std::size_t n;
   };
   std::filesystem::path dir_;
+  std::string stem_;
   H5Handle access_, transfer_;  // property lists (H5P_DEFAULT, not closed, in serial)
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0;

@@ -48,6 +48,9 @@ reefsph_test(test_simulation unit)
 reefsph_test(test_cli unit)
 reefsph_test(test_checkpoint unit)
 add_dependencies(test_checkpoint reefsph)
+reefsph_test(test_failures unit)
+add_dependencies(test_failures reefsph)
+target_link_libraries(test_failures PRIVATE reefsph::parallel)
 add_dependencies(test_cli reefsph)
 reefsph_test(test_halo_plan unit)
 target_link_libraries(test_halo_plan PRIVATE reefsph::parallel)
@@ -170,6 +173,15 @@ set_tests_properties(restart_settle restart_np2_np3 PROPERTIES FIXTURES_SETUP mp
 set_tests_properties(restart_sigterm PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 PROCESSORS 2 LABELS mpi
                                                 ENVIRONMENT OMP_WAIT_POLICY=passive)
 set_tests_properties(restart_extend PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 PROCESSORS 1 LABELS mpi)
+# A rank made to fail (REEFSPH_INJECT_FAULT=error:STEP:RANK) brings every
+# rank down with its message within seconds (MPI_Abort), never a hang: the
+# test fails on a timeout (124), a clean exit or a message without the rank.
+add_test(NAME mpi_rank_failure
+         COMMAND sh -c "timeout 60 \"$0\" \"$@\" > \"${MPI_RUNS}/rank_failure.log\" 2>&1; rc=$?; cat \"${MPI_RUNS}/rank_failure.log\"; [ $rc -ne 0 ] && [ $rc -ne 124 ] && grep -q 'error on rank 1: injected fault' \"${MPI_RUNS}/rank_failure.log\""
+                 ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:reefsph> run dam-break
+                 --quiet --threads 1 --set time.end=0.01 --force --out "${MPI_RUNS}/rank_failure")
+set_tests_properties(mpi_rank_failure PROPERTIES ENVIRONMENT "${MPI_ENV};REEFSPH_INJECT_FAULT=error:20:1" TIMEOUT 120
+                                                 PROCESSORS 2 LABELS mpi)
 add_executable(test_mpi_equivalence test_mpi_equivalence.cpp)
 target_link_libraries(test_mpi_equivalence PRIVATE reefsph_testing reefsph::parallel nlohmann_json::nlohmann_json)
 target_compile_definitions(test_mpi_equivalence PRIVATE REEFSPH_MPI_RUNS="${MPI_RUNS}")

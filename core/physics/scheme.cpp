@@ -143,8 +143,17 @@ struct ForceStore {
       const auto c = ctx.walls.contact(xa, ctx.cells.rank_of_point(xa));
       f += c.acc;
       if (c.lost) {
-#pragma omp atomic
-        ++ctx.lost;
+        // Rare: a serial section costs nothing, and the smallest id makes
+        // the report the same at any thread count.
+#pragma omp critical(reefsph_lost)
+        {
+          ++ctx.lost;
+          const std::uint64_t id = ctx.state.particles.id()[a];
+          if (id < ctx.lost_id) {
+            ctx.lost_id = id;
+            ctx.lost_at = xa;
+          }
+        }
       }
     }
     return f;

@@ -15,6 +15,8 @@
 /// optional Shepard smoothing (12) and the wall layer (13).
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <memory>
 
 #include "core/geometry/walls.hpp"
@@ -40,6 +42,9 @@ struct StepContext {
   double dt;
   Vec2 gravity;
   long lost = 0;  // particles found behind a wall in this step
+  // The one of them with the smallest id, and where it was (for the message).
+  std::uint64_t lost_id = std::numeric_limits<std::uint64_t>::max();
+  Vec2 lost_at = Vec2::Zero();
   // This step's wall images, when the scheme keeps them for its passes
   // (wall_ghosts.hpp); null: every pass scans for them.
   WallImages* images = nullptr;

@@ -171,6 +171,10 @@ void Simulation::step() {
   state_.time += dt_;
   ++state_.step;
   lost_since_check_ += ctx.lost;
+  if (ctx.lost > 0 && ctx.lost_id < first_lost_id_) {
+    first_lost_id_ = ctx.lost_id;
+    first_lost_at_ = ctx.lost_at;
+  }
   if (lost_since_check_ > 0 || state_.step % scene_.limits.check_interval == 0) check_health();
 }
 
@@ -191,21 +195,29 @@ void Simulation::check_health() {
     if (finite && !dense && !fast && !out) continue;
     ++bad;
     // Only the first offender is described.
-    if (!finite)
-      why << "particle " << id[i] << " has a non-finite position, velocity or density";
-    else if (dense)
-      why << "particle " << id[i] << " density " << r
+    if (!finite) {
+      // Which quantities, and where the particle is (as far as is known).
+      const char* names[] = {"x", "y", "u", "v", "density"};
+      const double values[] = {x, y, u, w, r};
+      why << "particle " << id[i] << " has a non-finite";
+      for (int k = 0, said = 0; k < 5; ++k)
+        if (!std::isfinite(values[k])) why << (said++ ? ", " : " ") << names[k] << " = " << values[k];
+      why << " at (" << x << ", " << y << ") m";
+    } else if (dense)
+      why << "particle " << id[i] << " at (" << x << ", " << y << ") m: density " << r
           << " kg/m^3 is off rho0 by more than limits.max_density_error = " << scene_.limits.max_density_error;
     else if (fast)
-      why << "particle " << id[i] << " speed " << std::hypot(u, w)
+      why << "particle " << id[i] << " at (" << x << ", " << y << ") m: speed " << std::hypot(u, w)
           << " m/s exceeds limits.max_speed_over_c0 * c0 = " << vmax << " m/s";
     else
-      why << "particle " << id[i] << " left the domain box at (" << x << ", " << y << ")";
+      why << "particle " << id[i] << " left the domain box at (" << x << ", " << y << ") m";
   }
   if (bad == 0 && lost_since_check_ > 0)
-    why << lost_since_check_ << " particle(s) went more than the layer width through a wall";
+    why << "particle " << first_lost_id_ << " at (" << first_lost_at_.x() << ", " << first_lost_at_.y()
+        << ") m went more than the layer width through a wall (" << lost_since_check_ << " particle(s) in all)";
   const long global_bad = domain_.sum(bad + lost_since_check_);
   lost_since_check_ = 0;
+  first_lost_id_ = std::numeric_limits<std::uint64_t>::max();
   if (global_bad > 0) {
     std::ostringstream msg;
     msg << "instability at step " << state_.step << ", t = " << state_.time << " s: " << domain_.first_text(why.str());

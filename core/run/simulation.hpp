@@ -4,6 +4,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -175,6 +177,8 @@ class Simulation {
   std::optional<WaveMaker> wave_maker_;
   long paddle_line_ = -1;  // the wall line the wave maker moves
   long lost_since_check_ = 0;
+  std::uint64_t first_lost_id_ = std::numeric_limits<std::uint64_t>::max();  // of those, the smallest id
+  Vec2 first_lost_at_ = Vec2::Zero();
   bool settling_ = false;
   bool halo_current_ = false;
   static constexpr int kDiagnosticSums = 7;
