@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(REEFSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(REEFSPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(REEFSPH_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 # Instruction set: the pair loops are written to vectorise over neighbours,
 # which pays with AVX2 (x86-64-v3, any x86 CPU since 2013-2015). Results do
 # not depend on it: with FMA contraction off (below) every vector operation
@@ -53,6 +54,9 @@ endif()
 add_subdirectory(core)
 add_subdirectory(parallel)
 add_subdirectory(apps)
+if(REEFSPH_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(REEFSPH_BUILD_TESTS)
   enable_testing()

@@ -93,13 +93,10 @@ const char* column_name(int c) { return kColumns[c]; }
 
 CheckpointWriter::CheckpointWriter(const std::filesystem::path& dir, MPI_Comm comm)
     : dir_(dir), access_(H5P_DEFAULT, nullptr), transfer_(H5P_DEFAULT, nullptr), comm_(comm) {
-  if (comm_ != MPI_COMM_NULL) {
-    MPI_Comm_rank(comm_, &rank_);
-    access_ = hold(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate");
-    check(H5Pset_fapl_mpio(access_.get(), comm_, MPI_INFO_NULL), "H5Pset_fapl_mpio");
-    transfer_ = hold(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "H5Pcreate");
-    check(H5Pset_dxpl_mpio(transfer_.get(), H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
-  }
+  h5::Access a = h5::access_for(comm_);
+  access_ = std::move(a.file);
+  transfer_ = std::move(a.transfer);
+  rank_ = a.rank;
 }
 
 CheckpointWriter::~CheckpointWriter() = default;

@@ -15,6 +15,17 @@ H5Handle hold(hid_t id, herr_t (*closer)(hid_t), const std::string& what) {
   return H5Handle(id, closer);
 }
 
+Access access_for(MPI_Comm comm) {
+  Access a{H5Handle(H5P_DEFAULT, nullptr), H5Handle(H5P_DEFAULT, nullptr), 0};
+  if (comm == MPI_COMM_NULL) return a;
+  MPI_Comm_rank(comm, &a.rank);
+  a.file = hold(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate");
+  check(H5Pset_fapl_mpio(a.file.get(), comm, MPI_INFO_NULL), "H5Pset_fapl_mpio");
+  a.transfer = hold(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "H5Pcreate");
+  check(H5Pset_dxpl_mpio(a.transfer.get(), H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
+  return a;
+}
+
 void write_rows(hid_t where, const std::string& name, hid_t type, const void* data, std::size_t n, std::size_t cols,
                 const Rows& rows, hid_t transfer) {
   const int rank = cols == 1 ? 1 : 2;

@@ -22,6 +22,15 @@ void check(herr_t e, const std::string& what);
 /// call failed) throws, naming `what`.
 H5Handle hold(hid_t id, herr_t (*closer)(hid_t), const std::string& what);
 
+/// How the files of a run are opened: by every rank of `comm` through
+/// MPI-IO with collective transfers, or (MPI_COMM_NULL) by one process with
+/// HDF5's defaults (H5P_DEFAULT, held but not closed); `rank` in `comm`.
+struct Access {
+  H5Handle file, transfer;
+  int rank = 0;
+};
+Access access_for(MPI_Comm comm);
+
 /// Where this rank's rows go in a dataset written by every rank: `total`
 /// rows in all, this rank's from `offset`.
 struct Rows {

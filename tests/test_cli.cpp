@@ -45,6 +45,9 @@ TEST(Cli, BadScenesExitTwoAndNameTheKey) {
     }
   }
   EXPECT_EQ(run("run no-such-scene.toml").code, 2);
+  const Result folder = run("run " + dir.string() + " --quiet --out " + (dir / "out").string());
+  EXPECT_EQ(folder.code, 2) << folder.output;
+  EXPECT_NE(folder.output.find("is a folder, not a scene file"), std::string::npos) << folder.output;
   EXPECT_EQ(run("run hydrostatic --set particles.dp=0").code, 2);
   EXPECT_EQ(run("run hydrostatic --threads 0").code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "run.json")) << "a rejected scene must not start a run";

@@ -2,6 +2,7 @@
 #include "core/scene/config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -199,10 +200,15 @@ std::vector<Section> Section::tables(const std::string& key) {
 }
 
 Config Config::from_file(const std::string& path) {
+  // A folder opens as an empty stream: say what it is.
+  if (std::filesystem::is_directory(path))
+    throw InputError(path + ": is a folder, not a scene file (a run's folder is continued with `reefsph resume " +
+                     path + "`)");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open scene file");
   std::stringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read scene file");
   return from_string(ss.str(), path);
 }
 

@@ -253,10 +253,21 @@ std::vector<KeyDoc> key_docs(const std::vector<Key<S>>& keys) {
 /// A resolved scene or part of one: values, sub-tables and arrays of tables,
 /// each in declaration order. reefsph check prints it as TOML, run.json as
 /// JSON.
+/// A named table of a report, used as a pair (first, second). Not std::pair:
+/// a report holds reports, and std::pair of a type still being defined is
+/// not portable (libstdc++'s pair asks whether it is default-constructible
+/// before the type is complete, which clang refuses).
+template <class T>
+struct Named {
+  std::string first;
+  T second;
+  Named(std::string name, T value) : first(std::move(name)), second(std::move(value)) {}
+};
+
 struct Report {
   std::vector<std::pair<std::string, Value>> values;
-  std::vector<std::pair<std::string, Report>> tables;
-  std::vector<std::pair<std::string, std::vector<Report>>> arrays;
+  std::vector<Named<Report>> tables;
+  std::vector<Named<std::vector<Report>>> arrays;
 };
 
 /// TOML text of a report: values, then [tables] and [[arrays]], with dotted
