@@ -78,7 +78,8 @@ void clear_previous_run(const fs::path& dir, bool force, bool writer, Domain& do
                                    "checkpoint.h5.tmp", "checkpoint.prev.h5"};
     try {
       std::ifstream in(dir / "run.json");
-      for (const auto& o : nlohmann::json::parse(in).at("outputs")) names.push_back(o.get<std::string>());
+      const auto previous_run = nlohmann::json::parse(in);  // kept alive for the loop over one of its members
+      for (const auto& o : previous_run.at("outputs")) names.push_back(o.get<std::string>());
     } catch (const std::exception&) {
       // No readable list: the names above.
     }
