@@ -73,9 +73,9 @@ void clear_previous_run(const fs::path& dir, bool force, bool writer, Domain& do
                      "`reefsph resume " + dir.string() + "` continues it");
   domain.barrier();  // every rank has looked before rank 0 removes
   if (writer) {
-    std::vector<std::string> names{"run.json",          "diagnostics.csv",   "gauges.csv",     "paddle.csv",
-                                   "waves.json",        "snapshots.h5",      "snapshots.xdmf", "checkpoint.h5",
-                                   "checkpoint.h5.tmp", "checkpoint.prev.h5"};
+    std::vector<std::string> names{"run.json",          "diagnostics.csv",    "gauges.csv",     "paddle.csv",
+                                   "waves.json",        "snapshots.h5",       "snapshots.xdmf", "checkpoint.h5",
+                                   "checkpoint.h5.tmp", "checkpoint.prev.h5", "unstable.h5",    "unstable.xdmf"};
     try {
       std::ifstream in(dir / "run.json");
       const auto previous_run = nlohmann::json::parse(in);  // kept alive for the loop over one of its members

@@ -63,12 +63,14 @@ TEST(Config, DeltaPlusDefaultsAndThePapersSchemesUntouched) {
   EXPECT_EQ(s.scheme.density_diffusion, DiffusionKind::antuono);
   EXPECT_EQ(s.scheme.shifting, ShiftingKind::lind);
   EXPECT_DOUBLE_EQ(s.scheme.shifting_coefficient, 2.0);
+  EXPECT_DOUBLE_EQ(s.particles.h_over_dp, 2.0);  // the wave scenes' kernel, unless the scene sets one
   for (const char* name : {"improved", "conventional"}) {
     Config p = Config::from_string(kMinimal, "my.toml");
     p.set(std::string("scheme.name=") + name);
     const Scene q = read_scene(p);
     EXPECT_EQ(q.scheme.density_diffusion, DiffusionKind::none) << name;
     EXPECT_EQ(q.scheme.shifting, ShiftingKind::none) << name;
+    EXPECT_DOUBLE_EQ(q.particles.h_over_dp, 1.25) << name;  // the paper's
   }
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tests/cli_support.hpp"
+#include "tests/h5_support.hpp"
 
 namespace {
 
@@ -28,21 +29,10 @@ std::vector<double> all_densities(const fs::path& file) {
   std::vector<double> out;
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw std::runtime_error("cannot open " + file.string());
-  const hid_t g = H5Gopen2(f, "/snapshots", H5P_DEFAULT);
-  H5G_info_t info;
-  H5Gget_info(g, &info);
-  for (hsize_t i = 0; i < info.nlinks; ++i) {
-    char name[64];
-    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name, H5P_DEFAULT);
-    const hid_t ds = H5Dopen2(g, (std::string(name) + "/density").c_str(), H5P_DEFAULT);
-    const hid_t sp = H5Dget_space(ds);
-    std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp)));
-    H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  for (const auto& g : reefsph::testing::groups(f)) {
+    const auto v = reefsph::testing::read<double>(f, "/snapshots/" + g + "/density", H5T_NATIVE_DOUBLE);
     out.insert(out.end(), v.begin(), v.end());
-    H5Sclose(sp);
-    H5Dclose(ds);
   }
-  H5Gclose(g);
   H5Fclose(f);
   return out;
 }

@@ -89,8 +89,6 @@ class Simulation {
     end_settling();
     return steps;
   }
-  /// Whether settle() is under way (what a checkpoint records as its phase).
-  bool settling() const { return settling_; }
   /// Check NaN, density, speed, domain and wall loss; throws InstabilityError.
   void check_health();
 

@@ -77,9 +77,12 @@ const std::vector<Key<ParticleParams>>& ParticleParams::keys() {
   using P = ParticleParams;
   static const std::vector<Key<P>> k{
       number<P>("dp", &P::dp, required, kPositive, "m", "lattice spacing of the initial particles"),
-      number<P>("h_over_dp", &P::h_over_dp, 1.25, Range::between(0.5, 3.0), "",
+      number<P>("h_over_dp", &P::h_over_dp,
+                Default<double, P>::from_scene("`2.0` (delta-plus), `1.25` (the paper's schemes)"),
+                Range::between(0.5, 3.0), "",
                 "smoothing length h = h_over_dp * dp; the kernel support is 2h (paper: 2h = 6.25 mm at dp = "
-                "2.5 mm)"),
+                "2.5 mm). Delta-plus at 2 dp loses 1.7% of a wave's height per wavelength at H/dp = 5, at 2.5 dp "
+                "0.7%, for 1.5 times the cost (perf/waves.md)"),
       number<P>("min_wall_distance_over_dp", &P::min_wall_distance_over_dp, 0.5, Range::between(0.0, 5.0), "",
                 "lattice points closer than this many dp to a wall are not filled as they are"),
       flag<P>("fill_wall_gaps", &P::fill_wall_gaps, true,
@@ -404,10 +407,11 @@ Scene read_scene(Config& cfg) {
   Section fluid = root.table("fluid");
   read_keys(fluid, sc.fluid, FluidParams::keys());
   if (!root.has("particles")) root.fail("particles", "section [particles] with key 'dp' is required");
-  Section particles = root.table("particles");
-  read_keys(particles, sc.particles, ParticleParams::keys());
   Section scheme = root.table("scheme");
   read_keys(scheme, sc.scheme, SchemeParams::keys());
+  sc.particles.h_over_dp = sc.scheme.name == SchemeKind::delta_plus ? 2.0 : 1.25;
+  Section particles = root.table("particles");
+  read_keys(particles, sc.particles, ParticleParams::keys());
   if (sc.scheme.name == SchemeKind::conventional) {
     // The renormalisation pass and the shift ride on symplectic Euler's two
     // passes at r^n (regularise.hpp); the leap-frog has one fused pass.
