@@ -141,6 +141,7 @@ class RunDriver {
   const bool writer_;  // rank 0 writes every file but snapshots.h5 and the checkpoints, which all ranks write
   std::unique_ptr<Simulation> sim_;
   nlohmann::ordered_json run_;
+  nlohmann::ordered_json parameters_;  // the resolved scene, as run.json and every checkpoint record it
   std::optional<DiagnosticsCsv> diag_;
   std::unique_ptr<WaveRecorder> waves_;
   std::unique_ptr<SnapshotWriter> snaps_;
@@ -185,6 +186,7 @@ class RunDriver {
 
 void RunDriver::start_run_json() {
   const bool fresh = resume_ == nullptr;
+  parameters_ = to_json(scene_report(sc_));
   if (!fresh) {
     try {
       std::ifstream in(opt_.out / "run.json");
@@ -197,7 +199,7 @@ void RunDriver::start_run_json() {
     run_["code_version"] = code_version();
     run_["command"] = opt_.command_line;
     run_["started"] = utc_now();
-    run_["parameters"] = to_json(scene_report(sc_));
+    run_["parameters"] = parameters_;
     run_["derived"] = to_json(derived_values(*sim_));
     run_["outputs"] = {"run.json", "diagnostics.csv", "snapshots.h5", "snapshots.xdmf", "checkpoint.h5"};
     if (!sc_.gauges.points.empty()) {
@@ -239,7 +241,7 @@ void RunDriver::checkpoint(const char* phase) {
   m["intervals"] = {{"snapshot", sc_.output.snapshot_interval},
                     {"diagnostics", sc_.output.diagnostics_interval},
                     {"gauges", sc_.gauges.interval}};
-  m["parameters"] = to_json(scene_report(sc_));
+  m["parameters"] = parameters_;
   m["counters"] = {
       {"snapshot", next_snap_}, {"diagnostics", next_diag_}, {"gauges", next_gauge_}, {"checkpoint", next_checkpoint_}};
   m["snapshots"] = snaps_ ? snaps_->count() : 0;

@@ -89,8 +89,6 @@ Checkpoint read_one(const std::filesystem::path& path) {
 
 }  // namespace
 
-const char* column_name(int c) { return kColumns[c]; }
-
 CheckpointWriter::CheckpointWriter(const std::filesystem::path& dir, MPI_Comm comm)
     : dir_(dir), access_(H5P_DEFAULT, nullptr), transfer_(H5P_DEFAULT, nullptr), comm_(comm) {
   h5::Access a = h5::access_for(comm_);
@@ -109,13 +107,7 @@ void CheckpointWriter::write(const SimState& s, const std::string& local_meta, c
   h5::broadcast_text(meta, comm_);
   const PS& ps = s.particles;
   const std::size_t n = ps.owned();
-  h5::Rows rows{n, 0};
-  if (comm_ != MPI_COMM_NULL) {
-    unsigned long local = n, before = 0, all = 0;
-    MPI_Exscan(&local, &before, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm_);
-    MPI_Allreduce(&local, &all, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm_);
-    rows = {all, rank_ == 0 ? 0 : before};
-  }
+  const h5::Rows rows = h5::rows_of(n, comm_);
   // What only rank 0 writes: the same on every rank.
   const bool lead = rank_ == 0;
   auto lead_rows = [&](std::size_t count) { return std::pair{h5::Rows{count, 0}, lead ? count : std::size_t{0}}; };

@@ -2,7 +2,7 @@
 /// checkpoint.h5: everything a run needs to continue exactly where it was.
 ///
 /// - /particles/<column>: every carried column of every particle
-///   (ParticleSet::kNumCarried of them, named as in column_name()), rows in
+///   (ParticleSet::kNumCarried of them: x, y, vx, vy, ...), rows in
 ///   storage order, rank by rank; /particles/id the global ids.
 /// - /state: attributes time (s), step, paddle (x, v, eta_d, eta_0) and
 ///   eta0_zero; dataset gauge_zero.
@@ -39,9 +39,6 @@ struct Checkpoint {
   std::vector<std::vector<double>> gauge_records;  // one per gauge, a value per time
   std::filesystem::path file;                      // where it was read from
 };
-
-/// The dataset name of carried column c (x, y, vx, ...).
-const char* column_name(int c);
 
 class CheckpointWriter {
  public:

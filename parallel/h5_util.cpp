@@ -26,6 +26,16 @@ Access access_for(MPI_Comm comm) {
   return a;
 }
 
+Rows rows_of(std::size_t n, MPI_Comm comm) {
+  if (comm == MPI_COMM_NULL) return {n, 0};
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  unsigned long local = n, before = 0, all = 0;
+  MPI_Exscan(&local, &before, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm);
+  MPI_Allreduce(&local, &all, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm);
+  return {all, rank == 0 ? 0 : before};  // MPI_Exscan leaves rank 0's result undefined
+}
+
 void write_rows(hid_t where, const std::string& name, hid_t type, const void* data, std::size_t n, std::size_t cols,
                 const Rows& rows, hid_t transfer) {
   const int rank = cols == 1 ? 1 : 2;

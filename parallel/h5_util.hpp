@@ -37,6 +37,10 @@ struct Rows {
   unsigned long long total = 0, offset = 0;
 };
 
+/// This rank's `n` rows after the lower ranks' (rank order), of all the
+/// ranks' rows (collective); with MPI_COMM_NULL, {n, 0}.
+Rows rows_of(std::size_t n, MPI_Comm comm);
+
 /// Create dataset `name` in `where` of rows.total rows of `cols` values (1: a
 /// vector) and write this rank's `n` rows from `data` at rows.offset. In a
 /// parallel run every rank calls it (collective create and write, `transfer`

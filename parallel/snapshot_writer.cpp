@@ -153,15 +153,9 @@ void SnapshotWriter::write(const SimState& st) {
   const auto& ps = st.particles;
   const std::size_t n = ps.owned();
   // This rank's rows follow the lower ranks' (rank order, then cell order).
-  total_ = n;
-  offset_ = 0;
-  if (comm_ != MPI_COMM_NULL) {
-    unsigned long local = n, before = 0, all = 0;
-    MPI_Exscan(&local, &before, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm_);
-    MPI_Allreduce(&local, &all, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm_);
-    offset_ = rank_ == 0 ? 0 : before;
-    total_ = all;
-  }
+  const h5::Rows rows = h5::rows_of(n, comm_);
+  total_ = rows.total;
+  offset_ = rows.offset;
   char name[32];
   std::snprintf(name, sizeof name, "%06zu", entries_.size());
   const std::string group = std::string("/snapshots/") + name;
