@@ -31,6 +31,11 @@ function(reefsph_test name label)
   if(label MATCHES "^physics")
     set(env ENVIRONMENT OMP_NUM_THREADS=1)
   endif()
+  # A clean tree has no timings of earlier runs: the long runs are marked
+  # costly so that CTest starts them first and packs the short ones around.
+  if(label STREQUAL "physics-slow")
+    list(APPEND env COST 200)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${label} PROCESSORS 1 ${env})
 endfunction()
 
@@ -73,7 +78,7 @@ foreach(scheme improved conventional delta-plus)
                    --set scheme.name=${scheme} ${FLUME_SETS_${scheme}} --threads 1 --out "${FLUME_RUNS}/${scheme}" --quiet
                    --force)
   set_tests_properties(flat_flume_${scheme} PROPERTIES FIXTURES_SETUP flat_flume TIMEOUT 900 LABELS physics-slow
-                                                     PROCESSORS 1)
+                                                     PROCESSORS 1 COST 250)
 endforeach()
 add_executable(test_flat_flume test_flat_flume.cpp)
 target_link_libraries(test_flat_flume PRIVATE reefsph_testing nlohmann_json::nlohmann_json)
@@ -90,7 +95,7 @@ add_test(NAME standing_wave_delta-plus
                  --set particles.h_over_dp=2.0 --set time.end=5.1 --threads 1 --out "${STANDING_WAVE_RUNS}/delta-plus"
                  --quiet --force)
 set_tests_properties(standing_wave_delta-plus PROPERTIES FIXTURES_SETUP standing_wave TIMEOUT 900
-                                                         LABELS physics-slow PROCESSORS 1)
+                                                         LABELS physics-slow PROCESSORS 1 COST 200)
 add_executable(test_standing_wave test_standing_wave.cpp)
 target_link_libraries(test_standing_wave PRIVATE reefsph_testing)
 target_compile_definitions(test_standing_wave PRIVATE REEFSPH_STANDING_WAVE_RUNS="${STANDING_WAVE_RUNS}")
