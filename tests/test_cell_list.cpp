@@ -164,3 +164,72 @@ TEST(CellList, ThreadedBuildGivesTheSerialOrder) {
   }
   ASSERT_EQ(a.end(a.cells() - 1), b.end(b.cells() - 1));
 }
+
+namespace {
+// Every block a gatherer hands on, in order: which pairs, F and W.
+struct BlockLog {
+  std::vector<std::vector<std::uint32_t>> b;
+  std::vector<std::vector<double>> F, W;
+  void begin(std::size_t) const {}
+  void block(std::size_t, const detail::PairBlock& blk) {
+    b.emplace_back(blk.b, blk.b + blk.n);
+    F.emplace_back(blk.F, blk.F + blk.n);
+    W.emplace_back(blk.W, blk.W + blk.n);
+  }
+};
+struct WSum {  // a term that needs W, so that the blocks carry it
+  static constexpr bool needs_W = true;
+  static constexpr unsigned outputs = kOutShepard;
+  void operator()(const FieldView<2>&, int, int, const PairGeom<2>& g, Accumulator<2>& acc) const {
+    acc.num += g.W;
+    acc.den += g.F;
+  }
+};
+}  // namespace
+
+// The candidate test four at a time (the build's vector form, where it has
+// one) must form exactly the blocks of the scalar reference: the same pairs in
+// the same order, flushed at the same counts, so that sums are bitwise equal.
+// Ranges of every length 0 to 200 from every start residue, a dense cloud so
+// that rows pass several full blocks, pairs at exactly 2h.
+TEST(CellList, VectorCandidateTestFormsTheScalarBlocks) {
+  const WendlandC2<2> k{0.05};
+  const double s = k.support();
+  ParticleSet<2> ps = cloud(400, 0.0, 0.12, s, 7);  // about 90 neighbours each
+  ps.x(0)[1] = ps.x(0)[0] + s;                      // exactly at the support radius
+  ps.x(1)[1] = ps.x(1)[0];
+  const FieldView<2> f = field_view(ps);
+  const WSum terms;
+  std::size_t pairs = 0, most_blocks = 0;
+  for (std::size_t a = 0; a < 40; ++a)
+    for (std::uint32_t b0 = 0; b0 < 4; ++b0)
+      for (std::uint32_t len = 0; len <= 200; len += len < 12 ? 1 : 47) {
+        BlockLog vec, ref;
+        detail::Gatherer<2, WendlandC2<2>, WSum, BlockLog> gv(f, k, terms, vec, s * s, a);
+        detail::Gatherer<2, WendlandC2<2>, WSum, BlockLog> gr(f, k, terms, ref, s * s, a);
+        // Two ranges per row, as a stencil gives several cells.
+        gv.candidates(b0, b0 + len);
+        gv.candidates(b0 + 100, b0 + 100 + len / 2);
+        gv.flush();
+        gr.candidates_scalar(b0, b0 + len);
+        gr.candidates_scalar(b0 + 100, b0 + 100 + len / 2);
+        gr.flush();
+        ASSERT_EQ(vec.b, ref.b) << "a " << a << " start " << b0 << " length " << len;
+        ASSERT_EQ(vec.F, ref.F);
+        ASSERT_EQ(vec.W, ref.W);
+        const auto v = gv.sum.total(), r = gr.sum.total();
+        ASSERT_EQ(v.num, r.num);
+        ASSERT_EQ(v.den, r.den);
+        for (const auto& blk : ref.b) pairs += blk.size();
+        most_blocks = std::max(most_blocks, ref.b.size());
+      }
+  EXPECT_GE(most_blocks, 4u) << "rows must pass several full blocks";
+  // About 52 candidates per row on average (17 lengths, two ranges): most
+  // must be pairs for the test to exercise packing rather than rejection.
+  EXPECT_GT(pairs, 40u * 4 * 17 * 26) << "the cloud is dense: most candidates are pairs";
+  BlockLog at_radius;
+  detail::Gatherer<2, WendlandC2<2>, WSum, BlockLog> g(f, k, terms, at_radius, s * s, 0);
+  g.candidates(1, 2);
+  g.flush();
+  EXPECT_TRUE(at_radius.b.empty() || at_radius.b[0].empty()) << "a pair at exactly 2h is outside the support";
+}

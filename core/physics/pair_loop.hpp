@@ -11,6 +11,8 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -18,6 +20,11 @@
 
 #include "core/particles/cell_list.hpp"
 #include "core/physics/pair_terms.hpp"
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#define REEFSPH_SIMD_CANDIDATES 1
+#endif
 
 namespace reefsph {
 
@@ -113,10 +120,13 @@ class Summer {
 
 /// The pairs of one particle within the support, gathered a block at a time.
 /// Only [0, n) is ever read: the constructor leaves the arrays unset (a
-/// zeroed block cost 6% of a force pass, written for every particle).
+/// zeroed block cost 6% of a force pass, written for every particle). b and
+/// r2 have room for the up to kCandidateWidth - 1 pairs that a group of
+/// candidates tested together carries past a full block.
+constexpr int kCandidateWidth = 4;
 struct PairBlock {
-  alignas(64) std::uint32_t b[kBlock];
-  alignas(64) double r2[kBlock];
+  alignas(64) std::uint32_t b[kBlock + kCandidateWidth];
+  alignas(64) double r2[kBlock + kCandidateWidth];
   alignas(64) double F[kBlock];
   alignas(64) double W[kBlock];
   int n;
@@ -146,8 +156,19 @@ struct Gatherer {
   Gatherer(const FieldView<D>& f_, const Kernel& k, const Terms& t, Observer& o, double s2_, std::size_t a_)
       : f(f_), kernel(k), terms(t), observer(o), s2(s2_), a(a_) {}
 
-  /// Candidates b in [b0, b1): keep those within the support, branch-free.
+  /// Candidates b in [b0, b1): keep those within the support, in order.
+  /// The vector form where the build has it, which forms the same blocks.
   void candidates(std::uint32_t b0, std::uint32_t b1) {
+#ifdef REEFSPH_SIMD_CANDIDATES
+    if constexpr (D == 2) {
+      candidates_simd(b0, b1);
+      return;
+    }
+#endif
+    candidates_scalar(b0, b1);
+  }
+  /// The reference: one candidate at a time, branch-free.
+  void candidates_scalar(std::uint32_t b0, std::uint32_t b1) {
     double xa[D];
     for (int d = 0; d < D; ++d) xa[d] = f.x[d][a];
     for (std::uint32_t b = b0; b < b1; ++b) {
@@ -162,6 +183,65 @@ struct Gatherer {
       if (blk.n == kBlock) flush();
     }
   }
+#ifdef REEFSPH_SIMD_CANDIDATES
+  /// Four candidates at a time (AVX2): r^2 as the scalar form computes it
+  /// ((0 + dx^2) + dy^2 is dx^2 + dy^2 exactly), the ones within the support
+  /// packed to the block's end by a permutation looked up from the mask.
+  /// A block is flushed when it reaches exactly kBlock pairs, as the scalar
+  /// form does, the up to three pairs past it carried into the next block:
+  /// the blocks, and so the sums, are the scalar form's.
+  void candidates_simd(std::uint32_t b0, std::uint32_t b1) {
+    const __m256d xa = _mm256_set1_pd(f.x[0][a]), ya = _mm256_set1_pd(f.x[1][a]), lim = _mm256_set1_pd(s2);
+    const __m128i step = _mm_setr_epi32(0, 1, 2, 3);
+    std::uint32_t b = b0;
+    int n = blk.n;
+    for (; b + kCandidateWidth <= b1; b += kCandidateWidth) {
+      const __m256d dx = _mm256_sub_pd(xa, _mm256_loadu_pd(f.x[0] + b));
+      const __m256d dy = _mm256_sub_pd(ya, _mm256_loadu_pd(f.x[1] + b));
+      const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+      const int m = _mm256_movemask_pd(_mm256_cmp_pd(r2, lim, _CMP_LT_OQ));
+      const auto& pk = kPack[static_cast<std::size_t>(m)];
+      const __m256i lanes = _mm256_load_si256(reinterpret_cast<const __m256i*>(pk.doubles.data()));
+      _mm256_storeu_pd(blk.r2 + n, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(r2), lanes)));
+      const __m128i ids = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(b)), step);
+      const __m128i bytes = _mm_load_si128(reinterpret_cast<const __m128i*>(pk.bytes.data()));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(blk.b + n), _mm_shuffle_epi8(ids, bytes));
+      n += std::popcount(static_cast<unsigned>(m));
+      if (n >= kBlock) {
+        blk.n = kBlock;
+        flush();
+        for (int j = kBlock; j < n; ++j) {
+          blk.b[j - kBlock] = blk.b[j];
+          blk.r2[j - kBlock] = blk.r2[j];
+        }
+        n -= kBlock;
+      }
+    }
+    blk.n = n;
+    candidates_scalar(b, b1);
+  }
+  /// For each 4-bit mask, the permutations that pack its lanes to the front:
+  /// 32-bit lane pairs for the r^2 (doubles), bytes for the indices.
+  struct Pack {
+    alignas(32) std::array<int, 8> doubles{};
+    alignas(16) std::array<char, 16> bytes{};
+  };
+  static constexpr std::array<Pack, 16> make_pack() {
+    std::array<Pack, 16> t{};
+    for (int m = 0; m < 16; ++m) {
+      int k = 0;
+      for (int l = 0; l < 4; ++l) {
+        if (!((m >> l) & 1)) continue;
+        t[m].doubles[2 * k] = 2 * l;
+        t[m].doubles[2 * k + 1] = 2 * l + 1;
+        for (int c = 0; c < 4; ++c) t[m].bytes[4 * k + c] = static_cast<char>(4 * l + c);
+        ++k;
+      }
+    }
+    return t;
+  }
+  static constexpr std::array<Pack, 16> kPack = make_pack();
+#endif
   void flush() {
     const int n = blk.n;
     for (int j = 0; j < n; ++j) {
