@@ -14,6 +14,7 @@ add_library(reefsph_core STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp
   geometry/lattice.cpp
   geometry/walls.cpp
+  physics/conventional_scheme.cpp
   physics/regularise.cpp
   physics/scheme.cpp
   run/simulation.cpp
