@@ -245,7 +245,7 @@ TEST(PairTerms, NeighbourListReplayEqualsCellLoopBitwise) {
     EXPECT_EQ(force.ax, run(ps, &cl, k, kImproved, Threading::serial).ax) << "recording changed the force sums";
     std::vector<double> replay(ps.size());
     list_pair_loop<2>(
-        list, ps.size(), field_view(ps), TermList<2, Continuity<2>>{},
+        list, ps.size(), field_view(ps), k, TermList<2, Continuity<2>>{},
         [&](std::size_t a, const Accumulator<2>& acc) { replay[a] = acc.drho; }, Threading::openmp);
     EXPECT_EQ(replay, run(ps, &cl, k, TermList<2, Continuity<2>>{}, Threading::serial).drho);
   }
@@ -254,7 +254,7 @@ TEST(PairTerms, NeighbourListReplayEqualsCellLoopBitwise) {
 TEST(PairTerms, NeighbourListRowsDoNotDependOnThreads) {
   // The pool's pages go to whichever thread asks first, so where a row lies
   // changes from run to run; what it holds must not: every particle's pairs,
-  // in the cell loop's order, with the same F, at 1 and 3 threads. Sized
+  // in the cell loop's order, at 1 and 3 threads. Sized
   // first for 2 pairs per particle, each list overflows once (the recording
   // going on without room), then holds its ~11,000 pairs in pages of 256 pairs
   // at 3 threads (about 13 rows), so many rows move to a fresh page part way
@@ -284,7 +284,6 @@ TEST(PairTerms, NeighbourListRowsDoNotDependOnThreads) {
     ASSERT_EQ(three.count(a), one.count(a)) << "particle " << a;
     for (int j = 0; j < one.count(a); ++j) {
       ASSERT_EQ(three.index(a)[j], one.index(a)[j]) << "particle " << a << ", pair " << j;
-      ASSERT_EQ(three.F(a)[j], one.F(a)[j]) << "particle " << a << ", pair " << j;
     }
   }
 }

@@ -1,9 +1,11 @@
 /// \file neighbour_list.hpp
 /// Per-step neighbour lists: the pairs within the kernel support found by one
-/// cell-list pass, with F = (dW/dr)/r cached, replayed by later passes that
-/// see the same positions (the continuity pass of symplectic Euler). A replay
-/// visits the pairs in exactly the order of the cell-list loop, so its sums
-/// are bitwise equal to that loop's.
+/// cell-list pass, replayed by later passes that see the same positions (the
+/// continuity pass of symplectic Euler). A replay visits the pairs in exactly
+/// the order of the cell-list loop and evaluates the kernel at the same r, so
+/// its sums are bitwise equal to that loop's. Only the neighbour's index is
+/// stored (4 bytes a pair): caching F = (dW/dr)/r as well took 8 bytes more
+/// a pair, 400 bytes per particle at h = 2 dp, for a few percent of speed.
 ///
 /// Storage holds the pairs there are, not a fixed row per particle: each
 /// thread fills pages of a pool (a bump counter hands them out) with whole
@@ -76,7 +78,7 @@ class NeighbourList {
   /// The recording pass calls this for each block of pairs within the
   /// support, in summation order. Pairs that find no room are counted, not
   /// stored: the list is then invalid (finish()).
-  void record_block(std::size_t a, const std::uint32_t* b, const double* F, int n) {
+  void record_block(std::size_t a, const std::uint32_t* b, int n) {
     Cursor& c = cursor();
     const int have = count_[a];
     count_[a] = have + n;
@@ -91,13 +93,11 @@ class NeighbourList {
       }
       const std::size_t at = p * page_;
       std::copy_n(index_.get() + start_[a], have, index_.get() + at);
-      std::copy_n(F_.get() + start_[a], have, F_.get() + at);
       start_[a] = at;
       c.at = at + static_cast<std::size_t>(have);
       c.end = at + page_;
     }
     std::copy(b, b + n, index_.get() + c.at);
-    std::copy(F, F + n, F_.get() + c.at);
     c.at += static_cast<std::size_t>(n);
   }
   /// After the recording pass: valid if every pair found room.
@@ -121,7 +121,6 @@ class NeighbourList {
   int max_count() const { return max_count_; }
   int count(std::size_t a) const { return count_[a]; }
   const std::uint32_t* index(std::size_t a) const { return index_.get() + start_[a]; }
-  const double* F(std::size_t a) const { return F_.get() + start_[a]; }
 
  private:
   static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max() / 2;
@@ -143,9 +142,7 @@ class NeighbourList {
     // Free before allocating (the peak would hold both), and leave the pool
     // uninitialised: pages no recording reaches never become resident.
     index_.reset();
-    F_.reset();
     index_.reset(new std::uint32_t[pages_ * page_]);
-    F_.reset(new double[pages_ * page_]);
   }
 
   int first_guess_;
@@ -159,7 +156,6 @@ class NeighbourList {
   std::vector<std::size_t> start_;
   std::vector<int> count_;
   std::unique_ptr<std::uint32_t[]> index_;
-  std::unique_ptr<double[]> F_;
 };
 
 namespace detail {
@@ -168,7 +164,7 @@ template <int D>
 struct Recorder {
   NeighbourList<D>& list;
   void begin(std::size_t a) const { list.begin_particle(a); }
-  void block(std::size_t a, const PairBlock& blk) const { list.record_block(a, blk.b, blk.F, blk.n); }
+  void block(std::size_t a, const PairBlock& blk) const { list.record_block(a, blk.b, blk.n); }
 };
 }  // namespace detail
 
@@ -181,19 +177,12 @@ void pair_loop_recording(const CellList<D>& cells, const FieldView<D>& f, const 
   list.finish();
 }
 
-namespace detail {
-/// No kernel: a replay of terms that need only dx, r^2 and F.
-struct NoKernel {};
-}  // namespace detail
-
 /// Replay a valid list in the recording loop's order and blocks, so the sums
-/// are bitwise that loop's. The list caches F; terms that need W get it from
-/// `kernel`, evaluated at the same r as the cell-list loop would.
+/// are bitwise that loop's: r, F and (for terms that need it) W evaluated from
+/// `kernel` at the same r^2 as the cell-list loop.
 template <int D, class Kernel, class Terms, class Store>
 void list_pair_loop(const NeighbourList<D>& list, std::size_t n_owned, const FieldView<D>& f, const Kernel& kernel,
                     const Terms& terms, Store&& store, Threading threading) {
-  static_assert(!Terms::needs_W || !std::is_same_v<Kernel, detail::NoKernel>,
-                "terms that need W are replayed with a kernel");
   const long n = static_cast<long>(n_owned);
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
   for (long ai = 0; ai < n; ++ai) {
@@ -201,32 +190,25 @@ void list_pair_loop(const NeighbourList<D>& list, std::size_t n_owned, const Fie
     detail::Summer<D, Terms> sum;
     const int c = list.count(a);
     const std::uint32_t* idx = list.index(a);
-    const double* F = list.F(a);
+    alignas(64) double F[detail::kBlock];
     alignas(64) double W[detail::kBlock];
     for (int k = 0; k < c; k += detail::kBlock) {
       const int m = std::min(detail::kBlock, c - k);
-      if constexpr (Terms::needs_W) {
-        for (int j = 0; j < m; ++j) {
-          const std::size_t b = idx[k + j];
-          double r2 = 0.0;
-          for (int d = 0; d < D; ++d) {
-            const double dx = f.x[d][a] - f.x[d][b];
-            r2 += dx * dx;
-          }
-          W[j] = kernel.W(std::sqrt(r2));
+      for (int j = 0; j < m; ++j) {
+        const std::size_t b = idx[k + j];
+        double r2 = 0.0;
+        for (int d = 0; d < D; ++d) {
+          const double dx = f.x[d][a] - f.x[d][b];
+          r2 += dx * dx;
         }
+        const double r = std::sqrt(r2);
+        F[j] = kernel.F(r);
+        if constexpr (Terms::needs_W) W[j] = kernel.W(r);
       }
-      sum.add(f, a, idx + k, F + k, W, m, terms);
+      sum.add(f, a, idx + k, F, W, m, terms);
     }
     store(a, sum.total());
   }
-}
-
-/// Replay of terms that need only dx, r^2 and F.
-template <int D, class Terms, class Store>
-void list_pair_loop(const NeighbourList<D>& list, std::size_t n_owned, const FieldView<D>& f, const Terms& terms,
-                    Store&& store, Threading threading) {
-  list_pair_loop<D>(list, n_owned, f, detail::NoKernel{}, terms, store, threading);
 }
 
 }  // namespace reefsph

@@ -375,8 +375,8 @@ void validate_scene(const Scene& sc, Section& root);
 /// holds 25 at h = 1.5 dp against pi 3^2 = 28.3, 45 at 2 dp against 50.3).
 double pairs_per_particle(double h_over_dp);
 /// Bytes per particle of what a scene's scheme and walls add to the
-/// particle columns: the recorded pairs of the symplectic schemes (12 bytes
-/// each and a row start) and the wall images (25). `reefsph check`'s memory
+/// particle columns: the recorded pairs of the symplectic schemes (4 bytes
+/// each, 12 for a row's start and count) and the wall images (25). `reefsph check`'s memory
 /// estimate and the refusal of scenes past the machine's memory both use it.
 double pair_and_image_bytes_per_particle(const Scene& sc);
 

@@ -72,7 +72,8 @@ double pairs_per_particle(double h_over_dp) { return 0.9 * std::numbers::pi * 4.
 
 double pair_and_image_bytes_per_particle(const Scene& sc) {
   double b = 0.0;
-  if (sc.scheme.name != SchemeKind::conventional) b += 12.0 * (pairs_per_particle(sc.particles.h_over_dp) + 1.0);
+  // The neighbour's index (4 bytes) per pair; a row's start and count.
+  if (sc.scheme.name != SchemeKind::conventional) b += 4.0 * pairs_per_particle(sc.particles.h_over_dp) + 12.0;
   if (sc.walls.model == WallModel::ghosts) b += 25.0;
   return b;
 }
