@@ -184,7 +184,7 @@ BENCHMARK(BM_ContinuityReplay)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecon
 
 void BM_ContinuityDiffusionReplay(benchmark::State& state) {
   replay(state,
-         TermList<2, Continuity<2>, DeltaDiffusion<2>>{{Continuity<2>{}, DeltaDiffusion<2>{0.1, kH, kC0, true}}});
+         TermList<2, Continuity<2>, DeltaDiffusion<2, true>>{{Continuity<2>{}, DeltaDiffusion<2, true>{0.1, kH, kC0}}});
 }
 BENCHMARK(BM_ContinuityDiffusionReplay)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -187,14 +187,15 @@ TEST(Regularise, AntuonoDiffusionVanishesOnALinearFieldAndMolteniDoesNot) {
     ps.grad_rho(1)[a] = g.y();
   }
   const WendlandC2<2> k(kH);
-  auto drho = [&](bool corrected) {
+  auto drho = [&](auto term) {
     std::vector<double> out(ps.size());
-    const TermList<2, DeltaDiffusion<2>> t{{DeltaDiffusion<2>{0.1, kH, kC0, corrected}}};
+    const TermList<2, decltype(term)> t{{term}};
     reference_pair_loop<2>(ps.size(), ps.size(), field_view(ps), k, t,
                            [&](std::size_t a, const Accumulator<2>& acc) { out[a] = acc.drho; });
     return out;
   };
-  const auto plain = drho(false), corrected = drho(true);
+  const auto plain = drho(DeltaDiffusion<2, false>{0.1, kH, kC0});
+  const auto corrected = drho(DeltaDiffusion<2, true>{0.1, kH, kC0});
   double plain_max = 0.0;
   for (double v : plain) plain_max = std::max(plain_max, std::abs(v));
   ASSERT_GT(plain_max, 0.0);

@@ -54,7 +54,7 @@ struct FieldView {
   const double* rho;
   const double* p;
   const double* m;
-  const double* grho[D];  // renormalised density gradient (DeltaDiffusion with the Antuono correction)
+  const double* grho[D];             // renormalised density gradient (DeltaDiffusion with the Antuono correction)
   const double* L[D * (D + 1) / 2];  // corrected-gradient matrix (PressureCorrected), entries as kSym
 };
 
@@ -260,18 +260,20 @@ struct DensityDiffusion {
 /// psi . grad W = 2 (rho_a - rho_b) F - F (G_a + G_b) . dx. The corrected form
 /// vanishes on any linear density field, so also on the hydrostatic one and
 /// where the kernel is cut by the free surface; the plain form does not.
-template <int D>
+/// Corrected: Antuono's form (a template parameter, not a flag, so that the
+/// loop over a block has no branch around the gradients' loads and vectorises).
+template <int D, bool Corrected>
 struct DeltaDiffusion {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutDrho;
+  static constexpr bool corrected = Corrected;
   double delta;  // 0.1
   double h;
   double c0;
-  bool corrected;  // Antuono's gradient correction
   REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& geo,
                                     Accumulator<D>& acc) const {
     double gdx = 0.0;
-    if (corrected)
+    if constexpr (Corrected)
       for (int d = 0; d < D; ++d) gdx += (f.grho[d][a] + f.grho[d][b]) * geo.dx[d];
     const double vb = f.m[b] / f.rho[b];
     acc.drho += delta * h * c0 * vb * geo.F * (2.0 * (f.rho[a] - f.rho[b]) - gdx);

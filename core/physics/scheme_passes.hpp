@@ -179,10 +179,10 @@ void with_diffusion(const StepContext& ctx, const Kernel& k, Go&& go, const Base
           {base..., DensityDiffusion<D>{sp.diffusion_delta, k.h, fl.c0, fl.rho0, ctx.gravity}}});
       return;
     case DiffusionKind::molteni:
+      go(TermList<D, Base..., DeltaDiffusion<D, false>>{{base..., {sp.diffusion_delta, k.h, fl.c0}}});
+      return;
     case DiffusionKind::antuono:
-      go(TermList<D, Base..., DeltaDiffusion<D>>{
-          {base...,
-           DeltaDiffusion<D>{sp.diffusion_delta, k.h, fl.c0, sp.density_diffusion == DiffusionKind::antuono}}});
+      go(TermList<D, Base..., DeltaDiffusion<D, true>>{{base..., {sp.diffusion_delta, k.h, fl.c0}}});
       return;
     case DiffusionKind::none:
       go(TermList<D, Base...>{{base...}});
