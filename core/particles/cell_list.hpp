@@ -160,6 +160,10 @@ class CellList {
     for (int d = 0; d < D; ++d) c[d] = grid_.coord(d, x[d]);
     return rank_of(c);
   }
+  /// Morton rank of the cell the last build() sorted particle i (its index
+  /// after the sort) into: the cell of its position until the particles move,
+  /// without recomputing it from the position.
+  std::size_t cell_of(std::size_t i) const { return cell_of_[perm_[i]]; }
   std::size_t cells() const { return grid_.cells(); }
   /// Cell coordinates of the cell with Morton rank r.
   std::array<int, D> cell_coords(std::size_t r) const { return grid_.coords(linear_of_rank_[r]); }

@@ -122,7 +122,7 @@ Accumulator<D> with_ghosts(const StepContext& ctx, const Kernel& k, const Terms&
     return plus(acc, sums);
   }
   const Vec2 xa(ps.x(0)[a], ps.x(1)[a]);
-  const Walls::Mirrors mir = ctx.walls.mirrors(xa, ctx.cells.rank_of_point(xa));
+  const Walls::Mirrors mir = ctx.walls.mirrors(xa, ctx.cells.cell_of(a));
   if (mir.count == 0) return acc;
   return plus(acc, ghost_sums(ctx.cells, field_view(ps), k, terms, a, mir, fl));
 }
@@ -142,7 +142,7 @@ struct ForceStore {
     Vec2 f(acc.a[0] + ctx.gravity.x(), acc.a[1] + ctx.gravity.y());
     if (!ctx.walls.empty()) {
       const Vec2 xa(x[a], y[a]);
-      const auto c = ctx.walls.contact(xa, ctx.cells.rank_of_point(xa));
+      const auto c = ctx.walls.contact(xa, ctx.cells.cell_of(a));
       f += c.acc;
       if (c.lost) {
         // Rare: a serial section costs nothing, and the smallest id makes
@@ -237,7 +237,7 @@ struct Regulariser {
     Vec2 dr = particle_shift(rule, sums, renormalise(sums.M), u * ctx.dt);
     if (!ctx.walls.empty()) {
       const Vec2 xa(px[a], py[a]);
-      dr = ctx.walls.keep_off(xa, ctx.cells.rank_of_point(xa), dr);
+      dr = ctx.walls.keep_off(xa, ctx.cells.cell_of(a), dr);
     }
     sx[a] = dr.x();
     sy[a] = dr.y();

@@ -167,7 +167,7 @@ Accumulator<2> ghost_sums(const CellList<2>& cells, const FieldView<2>& f, const
   if (mir.count == 0) return {};
   detail::ImageSummer<Kernel, Terms> sum(f, kernel, terms, a, mir, fl);
   const Vec2 xa(f.x[0][a], f.x[1][a]);
-  const auto stencil = cells.stencil(cells.rank_of_point(xa));
+  const auto stencil = cells.stencil(cells.cell_of(a));
   // Images through wall 0, through wall 1, and through both (a corner).
   const int images = mir.count == 2 ? 3 : 1;
   for (int im = 0; im < images; ++im) {
@@ -227,7 +227,8 @@ class WallImages {
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
     for (long i = 0; i < n; ++i) {
       const Vec2 x(f.x[0][i], f.x[1][i]);
-      slot_[static_cast<std::size_t>(i)] = walls.mirrors(x, cells.rank_of_point(x)).count > 0 ? 1 : 0;
+      slot_[static_cast<std::size_t>(i)] =
+          walls.mirrors(x, cells.cell_of(static_cast<std::size_t>(i))).count > 0 ? 1 : 0;
     }
     int used = 0;
     for (auto& s : slot_) s = s ? used++ : -1;
@@ -247,7 +248,7 @@ class WallImages {
       const int s = slot_[static_cast<std::size_t>(i)];
       if (s < 0) continue;
       const Vec2 x(f.x[0][i], f.x[1][i]);
-      mirrors_[static_cast<std::size_t>(s)] = walls.mirrors(x, cells.rank_of_point(x));
+      mirrors_[static_cast<std::size_t>(s)] = walls.mirrors(x, cells.cell_of(static_cast<std::size_t>(i)));
       count_[static_cast<std::size_t>(s)] = recordable ? kUnrecorded : kScan;
     }
   }
