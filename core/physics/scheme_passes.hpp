@@ -100,12 +100,11 @@ inline bool shepard_due(const StepContext& ctx) {
   return n > 0 && ctx.state.step > 0 && ctx.state.step % n == 0;
 }
 
-/// acc plus the sums of `terms` over particle a's wall images, when the
-/// scene's walls are "ghosts" (wall_ghosts.hpp); acc itself otherwise.
+/// The sums of `terms` over the wall images of particle a (wall_ghosts.hpp):
+/// with_ghosts()' work where there is some, kept out of line.
 template <class Kernel, class Terms>
-Accumulator<D> with_ghosts(const StepContext& ctx, const Kernel& k, const Terms& terms, std::size_t a,
-                           const Accumulator<D>& acc) {
-  if (ctx.scene.walls.model != WallModel::ghosts || ctx.walls.empty()) return acc;
+[[gnu::noinline]] Accumulator<D> ghost_images(const StepContext& ctx, const Kernel& k, const Terms& terms,
+                                              std::size_t a, const Accumulator<D>& acc) {
   const PS& ps = ctx.state.particles;
   const GhostFluid fl{ctx.scene.fluid.rho0, ctx.scene.fluid.c0, ctx.gravity};
   if (WallImages* images = ctx.images) {
@@ -125,6 +124,19 @@ Accumulator<D> with_ghosts(const StepContext& ctx, const Kernel& k, const Terms&
   const Walls::Mirrors mir = ctx.walls.mirrors(xa, ctx.cells.cell_of(a));
   if (mir.count == 0) return acc;
   return plus(acc, ghost_sums(ctx.cells, field_view(ps), k, terms, a, mir, fl));
+}
+
+/// acc plus the sums of `terms` over particle a's wall images, when the
+/// scene's walls are "ghosts"; acc itself otherwise. Inlined into every
+/// store, so that a scene without images, or a particle without mirrors
+/// (nine in ten), pays a test and no call (the call and the copy of acc were
+/// 3% of a dam-break step with the layer walls).
+template <class Kernel, class Terms>
+[[gnu::always_inline]] inline Accumulator<D> with_ghosts(const StepContext& ctx, const Kernel& k, const Terms& terms,
+                                                         std::size_t a, const Accumulator<D>& acc) {
+  if (ctx.scene.walls.model != WallModel::ghosts || ctx.walls.empty()) return acc;
+  if (ctx.images && ctx.images->slot(a) < 0) return acc;
+  return ghost_images(ctx, k, terms, a, acc);
 }
 
 /// Store for force passes: acc = pair sum + gravity + wall layer (13).
