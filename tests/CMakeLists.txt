@@ -102,6 +102,16 @@ target_compile_definitions(test_standing_wave PRIVATE REEFSPH_STANDING_WAVE_RUNS
 gtest_discover_tests(test_standing_wave DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED standing_wave
                      LABELS physics-slow)
 
+# The accuracy chart's driver on its small dam-break sweep (two runs at
+# a/dp = 20, about 20 s): every run gives a row with a finite error within
+# the engine's Martin & Moyce bounds, the Pareto front is the non-dominated
+# set, the chart is written (perf/accuracy/accuracy.py --check).
+add_test(NAME accuracy_driver
+         COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/perf/accuracy/accuracy.py" run dam-break --sweep small
+                 --fresh --check --bin $<TARGET_FILE:reefsph> --work "${CMAKE_CURRENT_BINARY_DIR}/accuracy/runs"
+                 --csv "${CMAKE_CURRENT_BINARY_DIR}/accuracy/dam-break.csv")
+set_tests_properties(accuracy_driver PROPERTIES TIMEOUT 300 PROCESSORS 1 LABELS physics)
+
 # MPI equivalence: the dam break (with the paper's improved scheme and with
 # delta-plus: shifting, Antuono's diffusion and its halo refresh) and a short
 # reef tank, once without mpirun

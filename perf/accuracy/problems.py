@@ -1,0 +1,235 @@
+"""The problems of the accuracy chart: scene, sweeps and error measure.
+
+Each problem runs one scene with --set overrides and measures its error in
+percent against an outside reference, from the run folder's own files
+(run.json, diagnostics.csv, gauges.csv, waves.json, snapshots.h5):
+
+- standing-wave: amplitude loss per period at the centre antinode (the
+  half-cycle extremes of gauge "centre", fitted by an exponential), and the
+  period against linear theory (mode 2 of the box, 0.85 s);
+- flume: height loss per wavelength along the long flume's gauge array and
+  the phase speed against linear dispersion (perf/long_flume.py);
+- dam-break: RMS error of the surge front (in column widths a) and of the
+  residual column height (in 2a) against Martin & Moyce (1952), n^2 = 2;
+- hydrostatic: the mean pressure of the lower half, away from the side
+  walls, against rho0 g (H - y) over the last second of a 20 s run;
+- reef-a4: the heights at W4, W5 and W6 over W2's, against those of the
+  finest run of the sweep (a convergence reference, so the error is taken
+  when the chart is drawn).
+
+A sweep is a list of (label, [KEY=VALUE, ...]) runs; "small" sweeps take
+minutes and are what the test suite runs, the others are studies. "bounds"
+(measure -> largest value) are what `accuracy.py run --check` holds every
+run of a sweep to.
+"""
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.dirname(HERE))  # perf/: long_flume.py
+
+
+def _grid(schemes, dps, hs, extra=()):
+    """Every scheme x dp x h/dp (h/dp None: the scheme's default)."""
+    runs = []
+    for s in schemes:
+        for dp in dps:
+            for h in hs.get(s, [None]):
+                sets = [f"scheme.name={s}", f"particles.dp={dp}"] + list(extra)
+                label = f"{s} dp={dp}"
+                if h is not None:
+                    sets.append(f"particles.h_over_dp={h}")
+                    label += f" h={h}dp"
+                runs.append((label, sets))
+    return runs
+
+
+# ---------------------------------------------------------------- standing wave
+SW_PERIOD = 0.85  # s: mode 2 of the box, K depth = 1.0 (linear theory)
+
+
+def standing_wave_error(run):
+    g = np.genfromtxt(os.path.join(run, "gauges.csv"), delimiter=",", names=True)
+    t, e = g["time"], g["centre"]
+    ok = np.isfinite(e)
+    t, e = t[ok], e[ok]
+    cross = np.where(np.diff(np.sign(e)) != 0)[0]
+    amps, amp_t = [], []
+    for i0, i1 in zip(cross[:-1], cross[1:]):
+        j = i0 + 1 + np.argmax(np.abs(e[i0 + 1 : i1 + 1]))
+        amps.append(abs(e[j]))
+        amp_t.append(t[j])
+    if len(amps) < 3:
+        return math.nan, {"period_error": math.nan}
+    # The first half cycle (from rest, before the first crossing) is left out.
+    rate = -np.polyfit(amp_t, np.log(amps), 1)[0]
+    loss = 1.0 - math.exp(-rate * SW_PERIOD)
+    # Period: the mean spacing of the up-crossings (linear interpolation).
+    up = [i for i in cross if e[i] < 0 <= e[i + 1]]
+    tu = [t[i] - e[i] * (t[i + 1] - t[i]) / (e[i + 1] - e[i]) for i in up]
+    period = (tu[-1] - tu[0]) / (len(tu) - 1) if len(tu) >= 2 else math.nan
+    return 100.0 * loss, {"period_error": 100.0 * (period / SW_PERIOD - 1.0), "half_cycles": len(amps)}
+
+
+# ---------------------------------------------------------------------- flume
+def flume_error(run):
+    import long_flume
+
+    res, _ = long_flume.analyse(run, 4.0)
+    return 100.0 * res["loss_per_wavelength_zc"], {
+        "speed_error_linear": 100.0 * res["speed_error_linear"],
+        "speed_error_stokes3": 100.0 * res["speed_error_stokes3"],
+        "travel_wavelengths": res["travel_wavelengths"],
+    }
+
+
+# ------------------------------------------------------------------ dam break
+MM_A, G = 0.146, 9.81  # the built-in dam break's column width, m
+
+
+def _table(name):
+    rows = []
+    with open(os.path.join(ROOT, "tests", "data", "martin_moyce_1952", name)) as f:
+        for line in f:
+            line = line.split("#")[0].split()
+            if len(line) >= 2:
+                rows.append((float(line[0]), float(line[1])))
+    return np.array(rows)
+
+
+def dam_break_error(run):
+    import h5py
+
+    with open(os.path.join(run, "run.json")) as f:
+        dp = json.load(f)["parameters"]["particles"]["dp"]
+    T, Z, tau, H = [], [], [], []
+    with h5py.File(os.path.join(run, "snapshots.h5"), "r") as f:
+        for k in sorted(f["snapshots"], key=lambda k: f["snapshots"][k].attrs["time"]):
+            s = f["snapshots"][k]
+            t = float(s.attrs["time"])
+            x, y = s["position"][:, 0], s["position"][:, 1]
+            T.append(t * math.sqrt(2 * G / MM_A))
+            Z.append(x.max() / MM_A)
+            tau.append(t * math.sqrt(G / MM_A))
+            H.append(y[x < 2.0 * dp].max() / (2 * MM_A))
+    front, height = _table("mm_table2_surge_ocellaris.txt"), _table("mm_table6_height_ocellaris.txt")
+    front = front[(front[:, 0] <= 2.5) & (front[:, 0] <= T[-1])]
+    height = height[(height[:, 0] <= 1.3) & (height[:, 0] <= tau[-1])]
+    ef = np.interp(front[:, 0], T, Z) - front[:, 1]
+    eh = np.interp(height[:, 0], tau, H) - height[:, 1]
+    rms_f, rms_h = math.sqrt(np.mean(ef**2)), math.sqrt(np.mean(eh**2))
+    return 100.0 * max(rms_f, rms_h), {"front_rms": 100.0 * rms_f, "height_rms": 100.0 * rms_h}
+
+
+# ---------------------------------------------------------------- hydrostatic
+def hydrostatic_error(run):
+    import hydrostatic_pressure
+
+    _, rows = hydrostatic_pressure.analyse(run)
+    last = rows[rows[:, 0] >= rows[-1, 0] - 1.0 - 1e-9]
+    return 100.0 * abs(float(np.mean(last[:, 1]))), {
+        "bed_error": 100.0 * float(np.mean(last[:, 2])),
+        "side_error": 100.0 * float(np.mean(last[:, 3])),
+        "at_time": float(rows[-1, 0]),
+    }
+
+
+# ------------------------------------------------------------ reef tank A4
+A4_GAUGES = ("W4", "W5", "W6")
+
+
+def reef_ratios(run):
+    with open(os.path.join(run, "waves.json")) as f:
+        g = json.load(f)["gauges"]
+    ratios = {}
+    for name in A4_GAUGES:
+        ratios["ratio_" + name] = g[name].get("ratio_to_W2", math.nan)
+    # The error needs the finest run: chart() fills it in (convergence()).
+    return math.nan, ratios
+
+
+def convergence(rows):
+    """reef-a4: each row's largest |ratio / finest run's ratio - 1| (%)."""
+    finest = min(rows, key=lambda r: float(r["dp"]))
+    for r in rows:
+        errs = [abs(float(r["ratio_" + n]) / float(finest["ratio_" + n]) - 1.0) for n in A4_GAUGES]
+        r["error"] = 100.0 * max(errs) if r is not finest else math.nan
+
+
+PROBLEMS = {
+    "standing-wave": {
+        "scene": os.path.join(ROOT, "perf", "scenes", "standing-wave.toml"),
+        "error": standing_wave_error,
+        "measure": "amplitude loss per period (%)",
+        "base": ["output.snapshot_interval=0"],
+        "sweeps": {
+            # Two periods at H/dp = 4: a few seconds a run.
+            "small": _grid(["improved", "delta-plus"], [0.01], {"delta-plus": [2.0]}, ["time.end=1.7"]),
+            # Five periods at H/dp = 4 and 8, every scheme and kernel; H/dp =
+            # 16 for delta-plus at 2 dp (1e9 particle-steps).
+            "full": _grid(
+                ["conventional", "improved", "delta-plus"],
+                [0.01, 0.005],
+                {"improved": [1.25, 2.0], "delta-plus": [1.5, 2.0, 2.5]},
+                ["time.end=4.25"],
+            )
+            + _grid(["delta-plus"], [0.0025], {"delta-plus": [2.0]}, ["time.end=4.25"]),
+            # Sound speed and time step, delta-plus at 2 dp, H/dp = 8.
+            "c0": [(f"delta-plus c0={c}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0", f"fluid.c0={c}",
+                                           "time.end=4.25"]) for c in (8, 12, 18, 24)],
+            "dt": [(f"delta-plus dt_factor={f}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
+                                                  f"time.dt_factor={f}", "time.end=4.25"]) for f in (0.1, 0.3, 0.4)],
+        },
+    },
+    "flume": {
+        "scene": os.path.join(ROOT, "perf", "scenes", "long-flume.toml"),
+        "error": flume_error,
+        "measure": "height loss per wavelength (%)",
+        "base": ["output.snapshot_interval=0"],
+        "sweeps": {
+            "full": _grid(["improved", "delta-plus"], [0.00778], {"improved": [1.5], "delta-plus": [2.0, 2.5]}),
+        },
+    },
+    "dam-break": {
+        "scene": "dam-break",
+        "error": dam_break_error,
+        "measure": "RMS error against Martin & Moyce (% of a)",
+        "base": ["output.snapshot_interval=0.005", "time.end=0.23"],
+        # The engine's Martin & Moyce bounds (tests/test_dam_break.cpp): the
+        # front leads the experiment by at most 0.4 a at every point of
+        # their table (so its RMS too), the column height within 0.05 (2a).
+        "bounds": {"front_rms": 40.0, "height_rms": 5.0},
+        "sweeps": {
+            # a/dp = 20: a few seconds a run.
+            "small": _grid(["improved", "delta-plus"], [0.0073], {}),
+            "full": _grid(["conventional", "improved", "delta-plus"], [0.0073, 0.00365, 0.001825], {}),
+        },
+    },
+    "hydrostatic": {
+        "scene": "hydrostatic",
+        "error": hydrostatic_error,
+        "measure": "pressure error, lower half (%)",
+        "base": ["output.snapshot_interval=0.25", "time.end=20"],
+        "sweeps": {
+            # dp = 6.25 mm (3,200 particles, 4e9 particle-steps for 20 s) is
+            # the "fine" sweep.
+            "full": _grid(["improved", "delta-plus"], [0.025, 0.0125], {"delta-plus": [1.25, 2.0]}),
+            "fine": _grid(["improved", "delta-plus"], [0.00625], {"delta-plus": [1.25, 2.0]}),
+        },
+    },
+    "reef-a4": {
+        "scene": "reef-tank",
+        "error": reef_ratios,
+        "measure": "W4-W6 over W2 against the finest run (%)",
+        "base": ["wave.case=A4", "output.snapshot_interval=0"],
+        "sweeps": {
+            "full": _grid(["improved", "delta-plus"], [0.01, 0.005, 0.0025], {}),
+        },
+        "post": convergence,
+    },
+}

@@ -1,0 +1,188 @@
+#!/usr/bin/python3
+"""Where each scheme fails: the stability map.
+
+For each scheme, on a fixed run of one problem:
+
+- dt: the largest time-step factor (time.dt_factor, the multiplier on the
+  paper's eq. (11)) that survives the run. A run fails when reefsph stops it
+  with exit code 3 (NaN, density error past limits.max_density_error, a
+  particle faster than c0 or through a wall) or its density error passes
+  the bound below; the factor is bracketed on a coarse ladder, then halved
+  down to a tolerance.
+- c0: the smallest sound speed (fluid.c0) whose run keeps the largest
+  density error |rho - rho0| / rho0 (diagnostics.csv) within 1%: weak
+  compressibility's own accuracy condition. Ladder then bisection, as dt.
+- height: the largest wave height (wave.height) the flume runs through, as
+  a steepness H/L (the wave maker's wavelength L, run.json).
+
+Usage (from the project root, a release build):
+  /usr/bin/python3 perf/accuracy/stability.py PROBLEM [--schemes S...] [--what dt c0 height]
+        [--bin reefsph] [--work DIR] [--csv FILE] [--threads N]
+
+Problems: dam-break (a/dp = 20, to t = 0.6 s: the surge, the impact on the
+far wall and the run-up, about 10 s a run; the c0 search over the surge
+alone, t <= 0.23 s), reef-a4 and reef-a4 (the preview, dp =
+10 mm: 1 s of settling and 3 s of case A4's waves, a few minutes a run) and
+flume (tests/scenes/flat-flume.toml: depth 0.14 m, T = 0.85 s, L = 0.867 m,
+H/dp = 8 at H = 0.04 m; 6 s, a few minutes a run; height only).
+Every run is a row of the CSV (default perf/accuracy/results/stability.csv):
+problem, scheme, parameter, value, outcome, largest density error, steps,
+wall seconds, code version; the search's result is a row with outcome
+"limit". stability.md beside it tables the limits.
+"""
+import argparse
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+
+# "c0_sets" replace "sets" for the sound-speed search: the dam break's
+# impact on the far wall compresses the water by 5% at any c0 up to 80 m/s,
+# so its density error is taken over the surge (t <= 0.23 s, Martin &
+# Moyce's part) instead.
+PROBLEMS = {
+    "dam-break": {"scene": "dam-break", "sets": ["particles.dp=0.0073", "time.end=0.6", "output.snapshot_interval=0"],
+                  "c0_sets": ["particles.dp=0.0073", "time.end=0.23", "output.snapshot_interval=0"]},
+    "reef-a4": {"scene": "reef-tank", "sets": ["wave.case=A4", "settle.time=1", "time.end=3",
+                                                "output.snapshot_interval=0"]},
+    "flume": {"scene": os.path.join(ROOT, "tests", "scenes", "flat-flume.toml"), "sets": ["output.snapshot_interval=0"]},
+}
+DT_LADDER = [0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0]  # time.dt_factor is at most 1
+C0_LADDER = [80.0, 60.0, 40.0, 30.0, 20.0, 15.0, 10.0, 7.0, 5.0]
+HEIGHT_LADDER = [0.04, 0.06, 0.08, 0.1, 0.12]  # m, in 0.14 m of water
+DENSITY_BOUND = 0.01  # the c0 search's bound on |rho - rho0| / rho0
+COLUMNS = ["problem", "scheme", "parameter", "value", "outcome", "max_density_error", "steps", "wall_seconds",
+           "code_version", "detail"]
+
+
+def one_run(a, problem, scheme, key, value):
+    """Run once; (survived, max density error, row)."""
+    prob = PROBLEMS[problem]
+    out = os.path.join(a.work, f"{problem}-{scheme}-{key}-{value:g}")
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [a.bin, "run", prob["scene"], "--quiet", "--threads", str(a.threads), "--out", out,
+           "--set", f"scheme.name={scheme}", "--set", f"{key}={value}"]
+    for s in prob.get("c0_sets", prob["sets"]) if key == "fluid.c0" else prob["sets"]:
+        cmd += ["--set", s]
+    r = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
+    if r.returncode not in (0, 3):
+        sys.exit(f"stability.py: {' '.join(cmd)}: exit code {r.returncode}\n{r.stderr}")
+    meta = {}
+    if os.path.exists(os.path.join(out, "run.json")):
+        with open(os.path.join(out, "run.json")) as f:
+            meta = json.load(f)
+    err = 0.0
+    diag = os.path.join(out, "diagnostics.csv")
+    if os.path.exists(diag):
+        with open(diag, newline="") as f:
+            for row in csv.DictReader(f):
+                err = max(err, abs(float(row["max_density_error"])))
+    ok = r.returncode == 0
+    detail = "" if ok else r.stderr.strip().splitlines()[-1][:300] if r.stderr.strip() else "exit 3"
+    row = {"problem": problem, "scheme": scheme, "parameter": key, "value": value,
+           "outcome": "survived" if ok else "failed", "max_density_error": err,
+           "steps": meta.get("timing", {}).get("steps", ""), "wall_seconds": meta.get("timing", {}).get("wall_seconds", ""),
+           "code_version": meta.get("code_version", ""), "detail": detail}
+    shutil.rmtree(out, ignore_errors=True)  # the row says what the run did
+    return ok, err, row
+
+
+def search(a, problem, scheme, key, ladder, good, tol, write):
+    """Walk the ladder until good(ok, err) turns false, then bisect between
+    the last good and the first bad value to within tol (relative)."""
+    last_good = first_bad = None
+    for v in ladder:
+        ok, err, row = one_run(a, problem, scheme, key, v)
+        write(row)
+        print(f"{problem} {scheme} {key}={v:g}: {row['outcome']}, density error {err:.3g}", flush=True)
+        if good(ok, err):
+            last_good = v
+        else:
+            first_bad = v
+            break
+    if last_good is None or first_bad is None:
+        return last_good, first_bad
+    while abs(first_bad - last_good) > tol * abs(last_good):
+        v = round(0.5 * (last_good + first_bad), 4)
+        ok, err, row = one_run(a, problem, scheme, key, v)
+        write(row)
+        print(f"{problem} {scheme} {key}={v:g}: {row['outcome']}, density error {err:.3g}", flush=True)
+        if good(ok, err):
+            last_good = v
+        else:
+            first_bad = v
+    return last_good, first_bad
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("problem", choices=sorted(PROBLEMS))
+    ap.add_argument("--schemes", nargs="+", default=["conventional", "improved", "delta-plus"])
+    ap.add_argument("--what", nargs="+", default=["dt", "c0"], choices=["dt", "c0", "height"])
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "release", "apps", "reefsph"))
+    ap.add_argument("--work", default=os.path.join(HERE, "runs", "stability"))
+    ap.add_argument("--csv", default=os.path.join(HERE, "results", "stability.csv"))
+    ap.add_argument("--threads", type=int, default=1)
+    a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    os.makedirs(os.path.dirname(os.path.abspath(a.csv)), exist_ok=True)
+    new = not os.path.exists(a.csv)
+    with open(a.csv, "a", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        if new:
+            w.writeheader()
+
+        def write(row):
+            w.writerow(row)
+            f.flush()
+
+        for scheme in a.schemes:
+            if "dt" in a.what:
+                lo, hi = search(a, a.problem, scheme, "time.dt_factor", DT_LADDER, lambda ok, e: ok, 0.05, write)
+                write({"problem": a.problem, "scheme": scheme, "parameter": "time.dt_factor", "value": lo,
+                       "outcome": "limit", "detail": f"largest surviving factor; {hi} failed"})
+            if "c0" in a.what:
+                lo, hi = search(a, a.problem, scheme, "fluid.c0", C0_LADDER,
+                                lambda ok, e: ok and e <= DENSITY_BOUND, 0.05, write)
+                write({"problem": a.problem, "scheme": scheme, "parameter": "fluid.c0", "value": lo,
+                       "outcome": "limit", "detail": f"smallest c0 within 1% density error; {hi} was not"})
+            if "height" in a.what:
+                lo, hi = search(a, a.problem, scheme, "wave.height", HEIGHT_LADDER, lambda ok, e: ok, 0.05, write)
+                L = wavelength(a, scheme)
+                write({"problem": a.problem, "scheme": scheme, "parameter": "wave.height", "value": lo,
+                       "outcome": "limit", "detail": f"largest height that runs through, H/L = {lo / L:.4f}"
+                       f" (L = {L:.3f} m); {hi} failed" if lo else f"{hi} failed"})
+    summarise(a.csv)
+    return 0
+
+
+def wavelength(a, scheme):
+    """The scene's wavelength (reefsph check)."""
+    prob = PROBLEMS[a.problem]
+    cmd = [a.bin, "check", prob["scene"], "--set", f"scheme.name={scheme}"]
+    for s in prob["sets"]:
+        cmd += ["--set", s]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    for line in out.splitlines():
+        if line.startswith("wavelength = "):
+            return float(line.split("=")[1])
+    return float("nan")
+
+
+def summarise(path):
+    with open(path, newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["outcome"] == "limit"]
+    lines = ["| problem | scheme | limit | value | |", "|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['problem']} | {r['scheme']} | {r['parameter']} | {r['value']} | {r['detail']} |")
+    with open(os.path.splitext(path)[0] + ".md", "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
