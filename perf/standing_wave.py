@@ -24,6 +24,19 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 
+def half_cycle_amplitudes(t, e):
+    """The largest |e| between each pair of zero crossings, its time, and the
+    crossings' indices. The first half cycle (from rest, before the first
+    crossing) is left out."""
+    cross = np.where(np.diff(np.sign(e)) != 0)[0]
+    amps, amp_t = [], []
+    for i0, i1 in zip(cross[:-1], cross[1:]):
+        j = i0 + 1 + np.argmax(np.abs(e[i0 + 1 : i1 + 1]))
+        amps.append(abs(e[j]))
+        amp_t.append(t[j])
+    return amps, amp_t, cross
+
+
 def analyse(run):
     with open(os.path.join(run, "run.json")) as f:
         meta = json.load(f)
@@ -42,14 +55,7 @@ def analyse(run):
     peaks, times = np.array(peaks), np.array(times)
     ke_rate = -np.polyfit(times, np.log(peaks), 1)[0] / 2 if len(peaks) >= 3 else math.nan  # amplitude, 1/s
     g = np.genfromtxt(os.path.join(run, "gauges.csv"), delimiter=",", names=True)
-    tg, e = g["time"], g["centre"]
-    cross = np.where(np.diff(np.sign(e)) != 0)[0]
-    amps, amp_t = [], []
-    for i0, i1 in zip(cross[:-1], cross[1:]):
-        j = i0 + 1 + np.argmax(np.abs(e[i0 + 1 : i1 + 1]))
-        amps.append(abs(e[j]))
-        amp_t.append(tg[j])
-    # The first half cycle (from rest, before the first crossing) is left out.
+    amps, amp_t, _ = half_cycle_amplitudes(g["time"], g["centre"])
     rate = -np.polyfit(amp_t, np.log(amps), 1)[0] if len(amps) >= 3 else math.nan
     p = meta["parameters"]
     return {

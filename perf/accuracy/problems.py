@@ -31,7 +31,8 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.dirname(HERE))  # perf/: long_flume.py
+sys.path.insert(0, os.path.dirname(HERE))  # perf/: long_flume.py, standing_wave.py
+import standing_wave  # noqa: E402
 
 
 def _grid(schemes, dps, hs, extra=()):
@@ -58,15 +59,9 @@ def standing_wave_error(run):
     t, e = g["time"], g["centre"]
     ok = np.isfinite(e)
     t, e = t[ok], e[ok]
-    cross = np.where(np.diff(np.sign(e)) != 0)[0]
-    amps, amp_t = [], []
-    for i0, i1 in zip(cross[:-1], cross[1:]):
-        j = i0 + 1 + np.argmax(np.abs(e[i0 + 1 : i1 + 1]))
-        amps.append(abs(e[j]))
-        amp_t.append(t[j])
+    amps, amp_t, cross = standing_wave.half_cycle_amplitudes(t, e)
     if len(amps) < 3:
         return math.nan, {"period_error": math.nan}
-    # The first half cycle (from rest, before the first crossing) is left out.
     rate = -np.polyfit(amp_t, np.log(amps), 1)[0]
     loss = 1.0 - math.exp(-rate * SW_PERIOD)
     # Period: the mean spacing of the up-crossings (linear interpolation).

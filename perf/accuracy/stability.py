@@ -95,12 +95,15 @@ def one_run(a, problem, scheme, key, value):
 def search(a, problem, scheme, key, ladder, good, tol, write):
     """Walk the ladder until good(ok, err) turns false, then bisect between
     the last good and the first bad value to within tol (relative)."""
-    last_good = first_bad = None
-    for v in ladder:
+    def probe(v):
         ok, err, row = one_run(a, problem, scheme, key, v)
         write(row)
         print(f"{problem} {scheme} {key}={v:g}: {row['outcome']}, density error {err:.3g}", flush=True)
-        if good(ok, err):
+        return good(ok, err)
+
+    last_good = first_bad = None
+    for v in ladder:
+        if probe(v):
             last_good = v
         else:
             first_bad = v
@@ -109,10 +112,7 @@ def search(a, problem, scheme, key, ladder, good, tol, write):
         return last_good, first_bad
     while abs(first_bad - last_good) > tol * abs(last_good):
         v = round(0.5 * (last_good + first_bad), 4)
-        ok, err, row = one_run(a, problem, scheme, key, v)
-        write(row)
-        print(f"{problem} {scheme} {key}={v:g}: {row['outcome']}, density error {err:.3g}", flush=True)
-        if good(ok, err):
+        if probe(v):
             last_good = v
         else:
             first_bad = v
