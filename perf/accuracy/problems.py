@@ -177,8 +177,18 @@ PROBLEMS = {
             # Sound speed and time step, delta-plus at 2 dp, H/dp = 8.
             "c0": [(f"delta-plus c0={c}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0", f"fluid.c0={c}",
                                            "time.end=4.25"]) for c in (8, 12, 18, 24)],
+            # Lower sound speeds, and c0 = 8 m/s over ten periods.
+            "c0-low": [(f"delta-plus c0={c}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0", f"fluid.c0={c}",
+                                               "time.end=4.25"]) for c in (6, 10)]
+            + [("delta-plus c0=8 10 periods", ["scheme.name=delta-plus", "particles.h_over_dp=2.0", "fluid.c0=8",
+                                               "time.end=8.5"])],
             "dt": [(f"delta-plus dt_factor={f}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
                                                   f"time.dt_factor={f}", "time.end=4.25"]) for f in (0.1, 0.3, 0.4)],
+            # Delta-SPH's diffusion (delta h c0) at the scene's c0 = 12 m/s:
+            # is it what the lower sound speed takes away?
+            "diffusion": [(f"delta-plus delta={d}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
+                                                    f"scheme.diffusion_delta={d}", "time.end=4.25"])
+                          for d in (0.025, 0.05)],
         },
     },
     "flume": {
@@ -187,7 +197,14 @@ PROBLEMS = {
         "measure": "height loss per wavelength (%)",
         "base": ["output.snapshot_interval=0"],
         "sweeps": {
-            "full": _grid(["improved", "delta-plus"], [0.00778], {"improved": [1.5], "delta-plus": [2.0, 2.5]}),
+            "full": _grid(["improved", "delta-plus"], [0.0077777], {"improved": [1.5], "delta-plus": [2.0, 2.5]}),
+            # The sound speed: c0 = 8 m/s (7.8 times the celerity, 40 times
+            # the largest orbital speed) against the scene's 12, at H/dp =
+            # 5.1; "fine": H/dp = 10 at h = 2.5 dp (6.7e9 particle-steps).
+            "c0": [(f"delta-plus c0=8 h={h}dp", ["scheme.name=delta-plus", f"particles.h_over_dp={h}",
+                                                 "particles.dp=0.0077777", "fluid.c0=8"]) for h in (2.0, 2.5)],
+            "fine": [("delta-plus c0=8 h=2.5dp H/dp=10", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
+                                                          "particles.dp=0.004", "fluid.c0=8"])],
         },
     },
     "dam-break": {
