@@ -20,6 +20,7 @@ add_library(reefsph_core STATIC
   run/simulation.cpp
   scene/builtin_scenes.cpp
   scene/config.cpp
+  scene/derived.cpp
   scene/keys.cpp
   scene/report.cpp
   scene/scene.cpp

@@ -63,7 +63,20 @@ TEST(Config, DeltaPlusDefaultsAndThePapersSchemesUntouched) {
   EXPECT_EQ(s.scheme.density_diffusion, DiffusionKind::antuono);
   EXPECT_EQ(s.scheme.shifting, ShiftingKind::lind);
   EXPECT_DOUBLE_EQ(s.scheme.shifting_coefficient, 2.0);
-  EXPECT_DOUBLE_EQ(s.particles.h_over_dp, 2.0);  // the wave scenes' kernel, unless the scene sets one
+  // The kernel that carries a wave ten wavelengths within 1% per wavelength
+  // (perf/waves.md), unless the scene sets one.
+  EXPECT_DOUBLE_EQ(s.particles.h_over_dp, 2.5);
+  // The sound speed from the scene (fluid.c0 = "auto") and twice eq. (11)'s
+  // step, unless the scene gives them.
+  EXPECT_TRUE(s.fluid.c0_auto);
+  EXPECT_DOUBLE_EQ(s.fluid.c0, 10.0 * std::sqrt(2.0 * 9.81 * 0.1));
+  EXPECT_DOUBLE_EQ(s.time.dt_factor, 0.2);
+  Config given = Config::from_string(kMinimal, "my.toml");
+  for (const char* set : {"scheme.name=delta-plus", "fluid.c0=12", "time.dt_factor=0.1"}) given.set(set);
+  const Scene g = read_scene(given);
+  EXPECT_FALSE(g.fluid.c0_auto);
+  EXPECT_DOUBLE_EQ(g.fluid.c0, 12.0);
+  EXPECT_DOUBLE_EQ(g.time.dt_factor, 0.1);
   for (const char* name : {"improved", "conventional"}) {
     Config p = Config::from_string(kMinimal, "my.toml");
     p.set(std::string("scheme.name=") + name);
@@ -71,6 +84,9 @@ TEST(Config, DeltaPlusDefaultsAndThePapersSchemesUntouched) {
     EXPECT_EQ(q.scheme.density_diffusion, DiffusionKind::none) << name;
     EXPECT_EQ(q.scheme.shifting, ShiftingKind::none) << name;
     EXPECT_DOUBLE_EQ(q.particles.h_over_dp, 1.25) << name;  // the paper's
+    EXPECT_FALSE(q.fluid.c0_auto) << name;
+    EXPECT_DOUBLE_EQ(q.fluid.c0, 50.0) << name;
+    EXPECT_DOUBLE_EQ(q.time.dt_factor, 0.1) << name;
   }
 }
 

@@ -143,6 +143,8 @@ Key<S> number_or_auto(std::string name, double S::*m, bool S::*is_auto, Default<
       {},
       {}};
   k.read = [=](Section& s, S& p) {
+    // A default of "auto" set by the section's reader: kept when the key is absent.
+    if (def.preset && p.*is_auto && !s.has(name)) return;
     const auto v = s.real_or_auto(name, def.resolve(p, p.*m), range);
     p.*is_auto = !v;
     p.*m = v ? *v : 0.0;

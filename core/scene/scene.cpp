@@ -9,10 +9,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <numbers>
-#include <sstream>
-
-#include "core/waves/waves.hpp"
 
 namespace reefsph {
 
@@ -35,8 +31,11 @@ const std::vector<Key<TimeParams>>& TimeParams::keys() {
   using P = TimeParams;
   static const std::vector<Key<P>> k{
       number<P>("end", &P::end, required, kPositive, "s", "simulated time"),
-      number<P>("dt_factor", &P::dt_factor, 0.1, {0.0, 1.0, true, false}, "",
-                "eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g)); the paper's rule is 0.1"),
+      number<P>("dt_factor", &P::dt_factor,
+                Default<double, P>::from_scene("`0.2` (delta-plus), `0.1` (the paper's schemes)"),
+                {0.0, 1.0, true, false}, "",
+                "eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g)); the paper's rule is 0.1. Delta-plus carries a "
+                "standing wave alike at 0.1 and 0.2, and survives 0.875 in the dam break (perf/accuracy)"),
   };
   return k;
 }
@@ -62,12 +61,16 @@ const std::vector<Key<FluidParams>>& FluidParams::keys() {
   using P = FluidParams;
   static const std::vector<Key<P>> k{
       number<P>("rho0", &P::rho0, 1000.0, kPositive, "kg/m^3", "reference density, eq. (10)"),
-      number_or_auto<P>("c0", &P::c0, &P::c0_auto, 50.0, kPositive, "m/s",
+      number_or_auto<P>("c0", &P::c0, &P::c0_auto,
+                        Default<double, P>::from_scene("`\"auto\"` (delta-plus), `50.0` (the paper's schemes)"),
+                        kPositive, "m/s",
                         "numerical speed of sound, eq. (10); also sets the wall stiffness (13). `\"auto\"`: ten "
                         "times the largest flow speed the scene can expect, so that the density varies by about 1% "
                         "((U/c0)^2): with a wave maker the larger of the linear celerity and the orbital speed at "
                         "the crest, H omega / (2 tanh(K d)); otherwise sqrt(2 g H) over the water's height H (a dam "
-                        "break's front); `reefsph check` prints the value and its basis"),
+                        "break's front); `reefsph check` prints the value and its basis. The wave's loss moves "
+                        "little with c0 (delta-plus: 1.5% per wavelength at 8 m/s, 1.7% at 12 in the long flume), "
+                        "its cost as c0"),
       number<P>("g", &P::g, 9.81, kNonNegative, "m/s^2", "gravity, acting along -y"),
   };
   return k;
@@ -78,11 +81,11 @@ const std::vector<Key<ParticleParams>>& ParticleParams::keys() {
   static const std::vector<Key<P>> k{
       number<P>("dp", &P::dp, required, kPositive, "m", "lattice spacing of the initial particles"),
       number<P>("h_over_dp", &P::h_over_dp,
-                Default<double, P>::from_scene("`2.0` (delta-plus), `1.25` (the paper's schemes)"),
+                Default<double, P>::from_scene("`2.5` (delta-plus), `1.25` (the paper's schemes)"),
                 Range::between(0.5, 3.0), "",
                 "smoothing length h = h_over_dp * dp; the kernel support is 2h (paper: 2h = 6.25 mm at dp = "
-                "2.5 mm). Delta-plus at 2 dp loses 1.7% of a wave's height per wavelength at H/dp = 5, at 2.5 dp "
-                "0.7%, for 1.5 times the cost (perf/waves.md)"),
+                "2.5 mm). Delta-plus at 2.5 dp loses 0.7% of a wave's height per wavelength over ten "
+                "wavelengths at H/dp = 5; at 2 dp it loses 1.7% and costs 1.35 to 1.5 times less (perf/waves.md)"),
       number<P>("min_wall_distance_over_dp", &P::min_wall_distance_over_dp, 0.5, Range::between(0.0, 5.0), "",
                 "lattice points closer than this many dp to a wall are not filled as they are"),
       flag<P>("fill_wall_gaps", &P::fill_wall_gaps, true,
@@ -348,49 +351,6 @@ void read_gauges(Section s, GaugeParams& p, bool has_wave_maker) {
 
 }  // namespace
 
-double Scene::dt() const {
-  const double h_ = h();
-  const double sound = h_ / fluid.c0;
-  const double grav = fluid.g > 0.0 ? std::sqrt(h_ / fluid.g) : sound;
-  return time.dt_factor * std::min(sound, grav);
-}
-
-long Scene::steps() const { return static_cast<long>(std::ceil(time.end / dt() - 1e-9)); }
-
-long Scene::settle_steps() const { return settle.enabled ? std::lround(settle.time / dt()) : 0L; }
-
-namespace {
-/// fluid.c0 = "auto" (FluidParams::keys() says what it is).
-void resolve_auto_c0(Scene& sc) {
-  std::ostringstream basis;
-  double U = 0.0;
-  if (sc.wave.enabled) {
-    const double omega = 2.0 * std::numbers::pi / sc.wave.period;
-    const double K = wave_number(omega, sc.wave.depth, sc.fluid.g);
-    const double celerity = omega / K;
-    const double orbital = 0.5 * sc.wave.height * omega / std::tanh(K * sc.wave.depth);
-    U = std::max(celerity, orbital);
-    basis << "10 x " << (celerity >= orbital ? "the linear celerity " : "the orbital speed at the crest ") << U
-          << " m/s (T = " << sc.wave.period << " s, depth " << sc.wave.depth << " m, H = " << sc.wave.height << " m)";
-  } else {
-    double H = 0.0;
-    for (const auto& w : sc.water) {
-      double bottom = std::numeric_limits<double>::infinity();
-      for (const auto& q : w.polygon) bottom = std::min(bottom, q.y());
-      H = std::max(H, w.surface - bottom);
-    }
-    U = std::sqrt(2.0 * sc.fluid.g * H);
-    basis << "10 x sqrt(2 g H) = 10 x " << U << " m/s (H = " << H << " m, the water's height)";
-  }
-  if (!(U > 0.0))
-    throw InputError(sc.source +
-                     ": fluid.c0 = \"auto\" finds no flow speed in this scene (no wave and no "
-                     "water height): give c0 as a number");
-  sc.fluid.c0 = 10.0 * U;
-  sc.fluid.c0_basis = basis.str();
-}
-}  // namespace
-
 Scene read_scene(Config& cfg) {
   Section root = cfg.root();
   Scene sc;
@@ -398,18 +358,24 @@ Scene read_scene(Config& cfg) {
   Section meta = root.table("scene");
   read_keys(meta, sc, Scene::keys());
   if (!root.has("time")) root.fail("time", "section [time] with key 'end' is required");
+  // The scheme first: the defaults of the time step, the sound speed, the
+  // kernel and the walls depend on it.
+  Section scheme = root.table("scheme");
+  read_keys(scheme, sc.scheme, SchemeParams::keys());
+  const bool delta_plus = sc.scheme.name == SchemeKind::delta_plus;
   Section time = root.table("time");
+  sc.time.dt_factor = delta_plus ? 0.2 : 0.1;
   read_keys(time, sc.time, TimeParams::keys());
   sc.output.snapshot_interval = sc.time.end / 50.0;
   sc.output.diagnostics_interval = sc.time.end / 500.0;
   Section output = root.table("output");
   read_keys(output, sc.output, OutputParams::keys());
   Section fluid = root.table("fluid");
+  sc.fluid.c0 = 50.0;
+  sc.fluid.c0_auto = delta_plus;
   read_keys(fluid, sc.fluid, FluidParams::keys());
   if (!root.has("particles")) root.fail("particles", "section [particles] with key 'dp' is required");
-  Section scheme = root.table("scheme");
-  read_keys(scheme, sc.scheme, SchemeParams::keys());
-  sc.particles.h_over_dp = sc.scheme.name == SchemeKind::delta_plus ? 2.0 : 1.25;
+  sc.particles.h_over_dp = delta_plus ? 2.5 : 1.25;
   Section particles = root.table("particles");
   read_keys(particles, sc.particles, ParticleParams::keys());
   if (sc.scheme.name == SchemeKind::conventional) {
@@ -431,7 +397,7 @@ Scene read_scene(Config& cfg) {
                 "must be > 0 with gradient_correction = \"surface\" (the depth below "
                 "the still-water level that is corrected, m)");
   Section walls = root.table("walls");
-  sc.walls.model = sc.scheme.name == SchemeKind::delta_plus ? WallModel::ghosts : WallModel::layer;
+  sc.walls.model = delta_plus ? WallModel::ghosts : WallModel::layer;
   read_keys(walls, sc.walls, WallParams::keys());
   read_lines(walls, sc.walls);
   for (auto& w : root.tables("water")) {

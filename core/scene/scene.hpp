@@ -369,6 +369,10 @@ Scene read_scene(Config& cfg);
 /// The checks read_scene makes once every section is read (validate.cpp):
 /// geometry, and a run's size against the machine; InputError on failure.
 void validate_scene(const Scene& sc, Section& root);
+/// fluid.c0 = "auto": the sound speed from the scene's flow speeds, with
+/// its basis in fluid.c0_basis (derived.cpp); InputError when the scene
+/// gives no flow speed.
+void resolve_auto_c0(Scene& sc);
 
 /// Pairs within the kernel support of a particle of settled water, itself
 /// included: 0.9 of the support's area in particle areas (a square lattice

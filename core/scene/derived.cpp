@@ -1,0 +1,56 @@
+/// \file derived.cpp
+/// Values the scene derives from its keys: the time step of eq. (11), the
+/// step counts, and the sound speed of fluid.c0 = "auto".
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "core/scene/scene.hpp"
+#include "core/waves/waves.hpp"
+
+namespace reefsph {
+
+double Scene::dt() const {
+  const double h_ = h();
+  const double sound = h_ / fluid.c0;
+  const double grav = fluid.g > 0.0 ? std::sqrt(h_ / fluid.g) : sound;
+  return time.dt_factor * std::min(sound, grav);
+}
+
+long Scene::steps() const { return static_cast<long>(std::ceil(time.end / dt() - 1e-9)); }
+
+long Scene::settle_steps() const { return settle.enabled ? std::lround(settle.time / dt()) : 0L; }
+
+/// fluid.c0 = "auto" (FluidParams::keys() says what it is).
+void resolve_auto_c0(Scene& sc) {
+  std::ostringstream basis;
+  double U = 0.0;
+  if (sc.wave.enabled) {
+    const double omega = 2.0 * std::numbers::pi / sc.wave.period;
+    const double K = wave_number(omega, sc.wave.depth, sc.fluid.g);
+    const double celerity = omega / K;
+    const double orbital = 0.5 * sc.wave.height * omega / std::tanh(K * sc.wave.depth);
+    U = std::max(celerity, orbital);
+    basis << "10 x " << (celerity >= orbital ? "the linear celerity " : "the orbital speed at the crest ") << U
+          << " m/s (T = " << sc.wave.period << " s, depth " << sc.wave.depth << " m, H = " << sc.wave.height << " m)";
+  } else {
+    double H = 0.0;
+    for (const auto& w : sc.water) {
+      double bottom = std::numeric_limits<double>::infinity();
+      for (const auto& q : w.polygon) bottom = std::min(bottom, q.y());
+      H = std::max(H, w.surface - bottom);
+    }
+    U = std::sqrt(2.0 * sc.fluid.g * H);
+    basis << "10 x sqrt(2 g H) = 10 x " << U << " m/s (H = " << H << " m, the water's height)";
+  }
+  if (!(U > 0.0))
+    throw InputError(sc.source +
+                     ": fluid.c0 = \"auto\" finds no flow speed in this scene (no wave and no "
+                     "water height): give c0 as a number");
+  sc.fluid.c0 = 10.0 * U;
+  sc.fluid.c0_basis = basis.str();
+}
+
+}  // namespace reefsph
