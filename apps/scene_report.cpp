@@ -46,6 +46,10 @@ Report derived_values(Simulation& sim) {
   add("c0", s.fluid.c0);
   if (s.fluid.c0_auto) add("c0_basis", s.fluid.c0_basis);
   add("dt", sim.dt());
+  if (s.time.dt_factor_auto) {
+    add("dt_factor", s.time.dt_factor);
+    add("dt_factor_basis", s.time.dt_factor_basis);
+  }
   add("steps", s.steps());
   add("wall_layer_width", wl.d);
   add("wall_stiffness", wl.stiffness());

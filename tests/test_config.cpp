@@ -263,6 +263,26 @@ TEST(Config, AutoSoundSpeedIsTenTimesTheFastestFlow) {
   EXPECT_NE(e.find("a number or \"auto\""), std::string::npos) << e;
 }
 
+// time.dt_factor = "auto" takes the scheme's factor: 2.5 times or more below
+// the largest its dam break survives in the stability map (conventional
+// 0.25, improved 0.775, delta-plus 0.875; perf/accuracy/README.md) and no
+// larger than the standing wave's accuracy allows (delta-plus loses 0.95% per
+// period at 0.2, 1.11% at 0.3).
+TEST(Config, AutoTimeStepFactorIsTheSchemesOwn) {
+  for (const auto& [name, factor] : {std::pair{"conventional", 0.1}, {"improved", 0.2}, {"delta-plus", 0.2}}) {
+    Config c = Config::from_string(kMinimal, "my.toml");
+    c.set(std::string("scheme.name=") + name);
+    c.set("time.dt_factor=auto");
+    const Scene s = read_scene(c);
+    EXPECT_TRUE(s.time.dt_factor_auto) << name;
+    EXPECT_DOUBLE_EQ(s.time.dt_factor, factor) << name;
+    EXPECT_NE(s.time.dt_factor_basis.find("dam break"), std::string::npos) << s.time.dt_factor_basis;
+    EXPECT_DOUBLE_EQ(s.dt(), factor * std::min(s.h() / s.fluid.c0, std::sqrt(s.h() / s.fluid.g))) << name;
+  }
+  const std::string e = error_of(kMinimal, {"time.dt_factor=big"});
+  EXPECT_NE(e.find("time.dt_factor"), std::string::npos) << e;
+}
+
 TEST(Config, ClosedPolygonIsNotSelfIntersecting) {
   // Repeating the first point at the end closes a polygon; it must not read
   // as an edge that meets the first one (tests/bad-scenes holds the polygon

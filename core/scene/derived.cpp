@@ -53,4 +53,28 @@ void resolve_auto_c0(Scene& sc) {
   sc.fluid.c0_basis = basis.str();
 }
 
+void resolve_auto_dt_factor(Scene& sc) {
+  // The stability map's dam break (a/dp = 20 to the run-up, t = 0.6 s): the
+  // largest factor each scheme survives, and the standing wave's loss per
+  // period against the factor (delta-plus: 0.99 / 0.95 / 1.11 / 1.17% at
+  // 0.1 / 0.2 / 0.3 / 0.4), both in perf/accuracy.
+  switch (sc.scheme.name) {
+    case SchemeKind::conventional:
+      sc.time.dt_factor = 0.1;
+      sc.time.dt_factor_basis = "the conventional scheme's leap-frog survives 0.25 in the dam break: 0.1 (eq. 11)";
+      break;
+    case SchemeKind::improved:
+      sc.time.dt_factor = 0.2;
+      sc.time.dt_factor_basis =
+          "the improved scheme survives 0.775 in the dam break, and a standing wave decays alike at 0.1 and 0.2: 0.2";
+      break;
+    case SchemeKind::delta_plus:
+      sc.time.dt_factor = 0.2;
+      sc.time.dt_factor_basis =
+          "delta-plus survives 0.875 in the dam break; a standing wave loses 0.95% per period at 0.2, 1.11% at 0.3: "
+          "0.2";
+      break;
+  }
+}
+
 }  // namespace reefsph

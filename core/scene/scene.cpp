@@ -31,11 +31,15 @@ const std::vector<Key<TimeParams>>& TimeParams::keys() {
   using P = TimeParams;
   static const std::vector<Key<P>> k{
       number<P>("end", &P::end, required, kPositive, "s", "simulated time"),
-      number<P>("dt_factor", &P::dt_factor,
-                Default<double, P>::from_scene("`0.2` (delta-plus), `0.1` (the paper's schemes)"),
-                {0.0, 1.0, true, false}, "",
-                "eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g)); the paper's rule is 0.1. Delta-plus carries a "
-                "standing wave alike at 0.1 and 0.2, and survives 0.875 in the dam break (perf/accuracy)"),
+      number_or_auto<P>(
+          "dt_factor", &P::dt_factor, &P::dt_factor_auto,
+          Default<double, P>::from_scene("`0.2` (delta-plus), `0.1` (the paper's schemes)"), {0.0, 1.0, true, false},
+          "",
+          "eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g)); the paper's rule is 0.1. Delta-plus carries a standing "
+          "wave alike at 0.1 and 0.2, and survives 0.875 in the dam break (perf/accuracy). `\"auto\"`: the "
+          "scheme's own, 2.5 times or more below the largest factor its dam break survives and no larger than the "
+          "standing wave's accuracy allows: 0.2 for delta-plus and the improved scheme (they survive 0.875 and "
+          "0.775), 0.1 for the conventional one (0.25); `reefsph check` prints the value and its basis"),
   };
   return k;
 }
@@ -366,6 +370,7 @@ Scene read_scene(Config& cfg) {
   Section time = root.table("time");
   sc.time.dt_factor = delta_plus ? 0.2 : 0.1;
   read_keys(time, sc.time, TimeParams::keys());
+  if (sc.time.dt_factor_auto) resolve_auto_dt_factor(sc);
   sc.output.snapshot_interval = sc.time.end / 50.0;
   sc.output.diagnostics_interval = sc.time.end / 500.0;
   Section output = root.table("output");

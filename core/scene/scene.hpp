@@ -21,8 +21,10 @@ namespace reefsph {
 
 /// [time]
 struct TimeParams {
-  double end = 0.0;        // simulated time, s
-  double dt_factor = 0.0;  // eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g))
+  double end = 0.0;             // simulated time, s
+  double dt_factor = 0.0;       // eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g))
+  bool dt_factor_auto = false;  // dt_factor = "auto": the scheme's (dt_factor_basis says why)
+  std::string dt_factor_basis;  // empty unless dt_factor_auto
   static const std::vector<Key<TimeParams>>& keys();
 };
 
@@ -373,6 +375,9 @@ void validate_scene(const Scene& sc, Section& root);
 /// its basis in fluid.c0_basis (derived.cpp); InputError when the scene
 /// gives no flow speed.
 void resolve_auto_c0(Scene& sc);
+/// time.dt_factor = "auto": the scheme's factor from the stability map and
+/// the accuracy sweeps, with its basis in time.dt_factor_basis.
+void resolve_auto_dt_factor(Scene& sc);
 
 /// Pairs within the kernel support of a particle of settled water, itself
 /// included: 0.9 of the support's area in particle areas (a square lattice
