@@ -23,9 +23,14 @@ long Scene::steps() const { return static_cast<long>(std::ceil(time.end / dt() -
 
 long Scene::settle_steps() const { return settle.enabled ? std::lround(settle.time / dt()) : 0L; }
 
-/// fluid.c0 = "auto" (FluidParams::keys() says what it is).
+/// fluid.c0 = "auto" (FluidParams::keys() says what it is): the larger of
+/// ten times the fastest flow and 20 sqrt(g D) over the deepest water D.
+/// The second keeps the hydrostatic compression g D / c0^2 at 0.25%: the
+/// particles' pressure in a still tank reads about twice that compression
+/// above rho0 g (H - y) (perf/waves.md: 1.2% at c0 = 22 m/s in 0.25 m of
+/// water, 0.2% at 50 m/s).
 void resolve_auto_c0(Scene& sc) {
-  std::ostringstream basis;
+  std::ostringstream flow;
   double U = 0.0;
   if (sc.wave.enabled) {
     const double omega = 2.0 * std::numbers::pi / sc.wave.period;
@@ -33,8 +38,8 @@ void resolve_auto_c0(Scene& sc) {
     const double celerity = omega / K;
     const double orbital = 0.5 * sc.wave.height * omega / std::tanh(K * sc.wave.depth);
     U = std::max(celerity, orbital);
-    basis << "10 x " << (celerity >= orbital ? "the linear celerity " : "the orbital speed at the crest ") << U
-          << " m/s (T = " << sc.wave.period << " s, depth " << sc.wave.depth << " m, H = " << sc.wave.height << " m)";
+    flow << "10 x " << (celerity >= orbital ? "the linear celerity " : "the orbital speed at the crest ") << U
+         << " m/s (T = " << sc.wave.period << " s, depth " << sc.wave.depth << " m, H = " << sc.wave.height << " m)";
   } else {
     double H = 0.0;
     for (const auto& w : sc.water) {
@@ -43,13 +48,26 @@ void resolve_auto_c0(Scene& sc) {
       H = std::max(H, w.surface - bottom);
     }
     U = std::sqrt(2.0 * sc.fluid.g * H);
-    basis << "10 x sqrt(2 g H) = 10 x " << U << " m/s (H = " << H << " m, the water's height)";
+    flow << "10 x sqrt(2 g H) = 10 x " << U << " m/s (H = " << H << " m, the water's height)";
   }
-  if (!(U > 0.0))
+  double D = 0.0;
+  for (const auto& w : sc.water) {
+    double bottom = std::numeric_limits<double>::infinity(), top = w.surface;
+    for (const auto& q : w.polygon) {
+      bottom = std::min(bottom, q.y());
+      top = std::max(top, q.y());
+    }
+    D = std::max(D, top - bottom);
+  }
+  const double hydrostatic = 20.0 * std::sqrt(sc.fluid.g * D);
+  sc.fluid.c0 = std::max(10.0 * U, hydrostatic);
+  if (!(sc.fluid.c0 > 0.0))
     throw InputError(sc.source +
-                     ": fluid.c0 = \"auto\" finds no flow speed in this scene (no wave and no "
-                     "water height): give c0 as a number");
-  sc.fluid.c0 = 10.0 * U;
+                     ": fluid.c0 = \"auto\" finds no flow speed in this scene (no wave, no water height or no "
+                     "gravity): give c0 as a number");
+  std::ostringstream basis;
+  basis << "the larger of " << flow.str() << " and 20 sqrt(g D) = " << hydrostatic << " m/s (D = " << D
+        << " m, the deepest water: hydrostatic compression g D / c0^2 of 0.25%)";
   sc.fluid.c0_basis = basis.str();
 }
 
