@@ -69,7 +69,7 @@ TEST(Config, DeltaPlusDefaultsAndThePapersSchemesUntouched) {
   // The sound speed from the scene (fluid.c0 = "auto") and twice eq. (11)'s
   // step, unless the scene gives them.
   EXPECT_TRUE(s.fluid.c0_auto);
-  EXPECT_DOUBLE_EQ(s.fluid.c0, 20.0 * std::sqrt(9.81 * 0.1));  // still water compressed by 0.25%
+  EXPECT_DOUBLE_EQ(s.fluid.c0, 30.0 * std::sqrt(9.81 * 0.1));  // still water compressed by 0.11%
   EXPECT_DOUBLE_EQ(s.time.dt_factor, 0.2);
   Config given = Config::from_string(kMinimal, "my.toml");
   for (const char* set : {"scheme.name=delta-plus", "fluid.c0=12", "time.dt_factor=0.1"}) given.set(set);
@@ -240,28 +240,29 @@ TEST(Config, AutoSoundSpeedIsTenTimesTheFastestFlow) {
   // Without a wave maker: 10 sqrt(2 g H) over the water's height (0.1 m in
   // kMinimal), the speed of water falling through it, so that (U/c0)^2, the
   // density variation of weak compressibility, is 1%; but no less than
-  // 20 sqrt(g D) over the deepest water, so that still water compresses by
-  // g D / c0^2 = 0.25% (a tank at 0.5% read its pressure 1.2% high). Here
-  // the second wins: 20 sqrt(g 0.1) = 19.8 against 10 sqrt(2 g 0.1) = 14.0.
+  // 30 sqrt(g D) over the deepest water, so that still water compresses by
+  // g D / c0^2 = 0.11% (a tank at 0.5% read its pressure 1.2% high after a
+  // minute, at 0.25% 1.0%). Here the second wins: 30 sqrt(g 0.1) = 29.7
+  // against 10 sqrt(2 g 0.1) = 14.0.
   Config c = Config::from_string(kMinimal, "my.toml");
   c.set("fluid.c0=auto");
   const Scene s = read_scene(c);
   EXPECT_TRUE(s.fluid.c0_auto);
-  EXPECT_DOUBLE_EQ(s.fluid.c0, 20.0 * std::sqrt(9.81 * 0.1));
-  EXPECT_NEAR(s.fluid.g * 0.1 / (s.fluid.c0 * s.fluid.c0), 0.0025, 1e-12);
+  EXPECT_DOUBLE_EQ(s.fluid.c0, 30.0 * std::sqrt(9.81 * 0.1));
+  EXPECT_NEAR(s.fluid.g * 0.1 / (s.fluid.c0 * s.fluid.c0), 1.0 / 900.0, 1e-12);
   EXPECT_NE(s.fluid.c0_basis.find("sqrt(2 g H)"), std::string::npos) << s.fluid.c0_basis;
-  EXPECT_NE(s.fluid.c0_basis.find("20 sqrt(g D)"), std::string::npos) << s.fluid.c0_basis;
+  EXPECT_NE(s.fluid.c0_basis.find("30 sqrt(g D)"), std::string::npos) << s.fluid.c0_basis;
   // (Where the water's height is its depth, as in a dam break, the second
-  // always wins: 10 sqrt(2) = 14.1 < 20.)
+  // always wins: 10 sqrt(2) = 14.1 < 30.)
   // With the wave maker: the reef tank's wave (A4, T = 2 s, 0.35 m deep:
   // L = 3.48 m, celerity 1.74 m/s, 10 x = 17.4 m/s; its orbital speed at the
-  // crest, H omega / (2 tanh(K d)), is 0.16 m/s) is slower than 20 sqrt(g
-  // 0.35) = 37.1 m/s, and the tank's deepest water (0.35 m) decides.
+  // crest, H omega / (2 tanh(K d)), is 0.16 m/s) is slower than 30 sqrt(g
+  // 0.35) = 55.6 m/s, and the tank's deepest water (0.35 m) decides.
   Config r = open_scene("reef-tank", {"fluid.c0=auto"});
   const Scene t = read_scene(r);
   const double omega = 2.0 * std::numbers::pi / t.wave.period;
   EXPECT_LT(10.0 * omega / wave_number(omega, t.wave.depth, t.fluid.g), t.fluid.c0);
-  EXPECT_NEAR(t.fluid.c0, 20.0 * std::sqrt(9.81 * 0.35), 1e-9);
+  EXPECT_NEAR(t.fluid.c0, 30.0 * std::sqrt(9.81 * 0.35), 1e-9);
   EXPECT_NE(t.fluid.c0_basis.find("celerity"), std::string::npos) << t.fluid.c0_basis;
   // The paper's cases keep the numbers their scenes give.
   Config paper = open_scene("reef-tank", {});

@@ -24,11 +24,12 @@ long Scene::steps() const { return static_cast<long>(std::ceil(time.end / dt() -
 long Scene::settle_steps() const { return settle.enabled ? std::lround(settle.time / dt()) : 0L; }
 
 /// fluid.c0 = "auto" (FluidParams::keys() says what it is): the larger of
-/// ten times the fastest flow and 20 sqrt(g D) over the deepest water D.
-/// The second keeps the hydrostatic compression g D / c0^2 at 0.25%: the
-/// particles' pressure in a still tank reads about twice that compression
-/// above rho0 g (H - y) (perf/waves.md: 1.2% at c0 = 22 m/s in 0.25 m of
-/// water, 0.2% at 50 m/s).
+/// ten times the fastest flow and 30 sqrt(g D) over the deepest water D.
+/// The second keeps the hydrostatic compression g D / c0^2 at 0.11%: in a
+/// still tank the particles' pressure reads high by about twice the
+/// compression and drifts up over a minute (perf/waves.md: 1.2% at 60 s
+/// with c0 = 22 m/s in 0.25 m of water, 1.0% with 31 m/s, 0.2 to 0.3% with
+/// 50 m/s, which is 32 sqrt(g D) there).
 void resolve_auto_c0(Scene& sc) {
   std::ostringstream flow;
   double U = 0.0;
@@ -59,15 +60,15 @@ void resolve_auto_c0(Scene& sc) {
     }
     D = std::max(D, top - bottom);
   }
-  const double hydrostatic = 20.0 * std::sqrt(sc.fluid.g * D);
+  const double hydrostatic = 30.0 * std::sqrt(sc.fluid.g * D);
   sc.fluid.c0 = std::max(10.0 * U, hydrostatic);
   if (!(sc.fluid.c0 > 0.0))
     throw InputError(sc.source +
                      ": fluid.c0 = \"auto\" finds no flow speed in this scene (no wave, no water height or no "
                      "gravity): give c0 as a number");
   std::ostringstream basis;
-  basis << "the larger of " << flow.str() << " and 20 sqrt(g D) = " << hydrostatic << " m/s (D = " << D
-        << " m, the deepest water: hydrostatic compression g D / c0^2 of 0.25%)";
+  basis << "the larger of " << flow.str() << " and 30 sqrt(g D) = " << hydrostatic << " m/s (D = " << D
+        << " m, the deepest water: hydrostatic compression g D / c0^2 of 0.11%)";
   sc.fluid.c0_basis = basis.str();
 }
 

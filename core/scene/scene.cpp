@@ -72,8 +72,8 @@ const std::vector<Key<FluidParams>>& FluidParams::keys() {
           "ten times the largest flow speed the scene can expect, so that the density varies by about "
           "1% ((U/c0)^2) (with a wave maker the larger of the linear celerity and the orbital speed at "
           "the crest, H omega / (2 tanh(K d)); otherwise sqrt(2 g H) over the water's height H, a dam "
-          "break's front), and 20 sqrt(g D) over the deepest water D, so that still water compresses "
-          "by 0.25% (at 0.5% a still tank's pressure read 1.2% high, perf/waves.md); `reefsph check` "
+          "break's front), and 30 sqrt(g D) over the deepest water D, so that still water compresses "
+          "by 0.11% (at 0.5% a still tank's pressure read 1.2% high, perf/waves.md); `reefsph check` "
           "prints the value and its basis. The wave's loss moves little with c0 (delta-plus: 1.5% per "
           "wavelength at 8 m/s, 1.7% at 12 in the long flume), its cost as c0"),
       number<P>("g", &P::g, 9.81, kNonNegative, "m/s^2", "gravity, acting along -y"),
