@@ -82,7 +82,7 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
   std::vector<int> thread_counts{1};
   if (threads > 1) thread_counts.push_back(threads);
   for (const char* scheme : {"improved", "conventional", "delta-plus"})
-    for (const double h : {1.5, 2.0})
+    for (const double h : {1.25, 2.5})
       for (const int t : thread_counts) {
         Config cfg = open_scene("reef-tank", {std::string("scheme.name=") + scheme,
                                               "particles.h_over_dp=" + std::to_string(h), "settle.time=0.01"});
