@@ -31,6 +31,19 @@ long Scene::settle_steps() const { return settle.enabled ? std::lround(settle.ti
 /// with c0 = 22 m/s in 0.25 m of water, 1.0% with 31 m/s, 0.2 to 0.3% with
 /// 50 m/s, which is 32 sqrt(g D) there).
 void resolve_auto_c0(Scene& sc) {
+  // Over the water regions: H, the largest height of water over a region's
+  // bottom at its still level (a dam break's fall), and D, the deepest water
+  // from bottom to the highest of the still level and the polygon's top.
+  double H = 0.0, D = 0.0;
+  for (const auto& w : sc.water) {
+    double bottom = std::numeric_limits<double>::infinity(), top = w.surface;
+    for (const auto& q : w.polygon) {
+      bottom = std::min(bottom, q.y());
+      top = std::max(top, q.y());
+    }
+    H = std::max(H, w.surface - bottom);
+    D = std::max(D, top - bottom);
+  }
   std::ostringstream flow;
   double U = 0.0;
   if (sc.wave.enabled) {
@@ -42,23 +55,8 @@ void resolve_auto_c0(Scene& sc) {
     flow << "10 x " << (celerity >= orbital ? "the linear celerity " : "the orbital speed at the crest ") << U
          << " m/s (T = " << sc.wave.period << " s, depth " << sc.wave.depth << " m, H = " << sc.wave.height << " m)";
   } else {
-    double H = 0.0;
-    for (const auto& w : sc.water) {
-      double bottom = std::numeric_limits<double>::infinity();
-      for (const auto& q : w.polygon) bottom = std::min(bottom, q.y());
-      H = std::max(H, w.surface - bottom);
-    }
     U = std::sqrt(2.0 * sc.fluid.g * H);
     flow << "10 x sqrt(2 g H) = 10 x " << U << " m/s (H = " << H << " m, the water's height)";
-  }
-  double D = 0.0;
-  for (const auto& w : sc.water) {
-    double bottom = std::numeric_limits<double>::infinity(), top = w.surface;
-    for (const auto& q : w.polygon) {
-      bottom = std::min(bottom, q.y());
-      top = std::max(top, q.y());
-    }
-    D = std::max(D, top - bottom);
   }
   const double hydrostatic = 30.0 * std::sqrt(sc.fluid.g * D);
   sc.fluid.c0 = std::max(10.0 * U, hydrostatic);

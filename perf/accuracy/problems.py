@@ -183,7 +183,7 @@ PROBLEMS = {
             + [("delta-plus c0=8 10 periods", ["scheme.name=delta-plus", "particles.h_over_dp=2.0", "fluid.c0=8",
                                                "time.end=8.5"])],
             # What a scene gets that names delta-plus and sets nothing else
-            # (h = 2.5 dp, c0 "auto": here 10 sqrt(2 g H) = 17.7 m/s, dt
+            # (h = 2.5 dp, c0 "auto", then 10 sqrt(2 g H) = 16.6 m/s, dt
             # twice eq. (11)), over ten periods.
             "defaults": [("delta-plus defaults 10 periods", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
                                                              "fluid.c0=auto", "time.dt_factor=0.2",
