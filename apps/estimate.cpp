@@ -115,13 +115,18 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
 std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_over_dp, double wave_height_over_dp) {
   // Flat-bed flumes with the CI flume's wave (K depth = 1.0, H/L = 0.046):
   // over ten wavelengths where a long flume was run, over one otherwise.
+  // The sound speed is not a key: the loss does not follow it (the long
+  // flume at h = 2 dp lost 1.49% per wavelength at c0 = 8 m/s and 1.67% at
+  // 12), so each row names the c0 it was measured at. At H/dp = 10 the fit
+  // over ten wavelengths gave -0.06%, no loss it can tell: 0.
   static const struct {
     const char* scheme;
     double h_over_dp, H_over_dp, loss;
     const char* source;
   } table[] = {
-      {"delta-plus", 2.5, 5.1, 0.0066, "long flume, 10 wavelengths (perf/waves.md)"},
-      {"delta-plus", 2.0, 5.1, 0.0167, "long flume, 10 wavelengths (perf/waves.md)"},
+      {"delta-plus", 2.5, 10.0, 0.0, "long flume, 10 wavelengths, c0 = 8 m/s (perf/waves.md)"},
+      {"delta-plus", 2.5, 5.1, 0.0066, "long flume, 10 wavelengths, c0 = 12 m/s (perf/waves.md)"},
+      {"delta-plus", 2.0, 5.1, 0.0167, "long flume, 10 wavelengths, c0 = 12 m/s (perf/waves.md)"},
       {"delta-plus", 2.0, 8.0, 0.041, "CI flume, 1 wavelength (perf/waves.md)"},
       {"delta-plus", 2.0, 10.0, 0.026, "CI flume, 1 wavelength (perf/waves.md)"},
       {"delta-plus", 1.5, 5.0, 0.055, "CI flume, 1 wavelength (perf/waves.md)"},
