@@ -135,16 +135,20 @@ void list_pair_loop(const NeighbourList<D>& list, const CellList<D>& cells, cons
     const auto r = static_cast<std::size_t>(lr);
     const std::uint32_t b0 = cells.begin(r), e0 = cells.end(r);
     if (b0 == e0) continue;
-    // The cell's candidate ranges in the recording's order.
+    // The cell's candidate ranges in the recording's order (empty ones
+    // take no bits and are left out).
     std::uint32_t first[2 * CellList<D>::kStencil], len[2 * CellList<D>::kStencil];
     int ranges = 0;
+    auto range = [&](std::uint32_t b, std::uint32_t e) {
+      if (e == b) return;
+      first[ranges] = b;
+      len[ranges++] = e - b;
+    };
     for (const auto nb : cells.stencil(r)) {
       if (nb < 0) continue;
       const auto c = static_cast<std::size_t>(nb);
-      first[ranges] = cells.begin(c);
-      len[ranges++] = cells.end(c) - cells.begin(c);
-      first[ranges] = cells.halo_begin(c);
-      len[ranges++] = cells.halo_end(c) - cells.halo_begin(c);
+      range(cells.begin(c), cells.end(c));
+      range(cells.halo_begin(c), cells.halo_end(c));
     }
     for (std::uint32_t a = b0; a < e0; ++a) {
       const std::uint64_t* row = list.row(r, a - b0);
