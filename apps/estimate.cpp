@@ -165,11 +165,9 @@ Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::js
   // cells (Simulation::memory_bytes), the recorded pairs and wall images
   // (pair_and_image_bytes_per_particle), and 50 bytes per particle of output
   // and scratch buffers (what is left of
-  // the peak after the rest, in the runs measured). Measured with
-  // /usr/bin/time at 287,714 particles (perf/speed.md, the neighbour list
-  // of bits): improved at h = 1.5 dp 112.9 MB (this model 111.5),
-  // delta-plus at 2 dp 115.3 (117.7) and at 2.5 dp 120.8 (119.0),
-  // conventional 109.7 (107.4).
+  // the peak after the rest, in the three runs measured). Measured with
+  // /usr/bin/time at 287,714 particles (perf/speed.md): improved 198.4 MB
+  // (this model 198.7), delta-plus 268.9 (271.4), conventional 109.5 (107.4).
   const double bytes =
       13e6 + static_cast<double>(sim.memory_bytes()) + n * (50.0 + pair_and_image_bytes_per_particle(s));
   add("memory_bytes", static_cast<long>(bytes));

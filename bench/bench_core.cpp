@@ -90,9 +90,11 @@ void BM_CellListBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_CellListBuild)->RangeMultiplier(4)->Range(1 << 12, 1 << 18)->Unit(benchmark::kMillisecond);
 
-// Pairs within the support of the block (a itself included), per pass.
+// Pairs within the support of the block (a itself included), per pass: a
+// recording counts them all, also when its pool was too small to hold them.
 double pairs_of(const Block& b, const WendlandC2<2>& k) {
   NeighbourList<2> list;
+  list.prepare(b.ps.size());
   pair_loop_recording<2>(
       b.cells, field_view(b.ps), k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {},
       Threading::serial, list);
@@ -133,6 +135,7 @@ void pass(benchmark::State& state, const Terms& terms, bool record = false) {
   auto store = [&](std::size_t a, const Accumulator<2>& acc) { s.out[a] = acc.a[0] + acc.drho + acc.M[0]; };
   for (auto _ : state) {
     if (record) {
+      s.list.prepare(s.b.ps.size());
       pair_loop_recording<2>(s.b.cells, s.f, s.k, terms, store, s.th, s.list);
     } else {
       pair_loop<2>(s.b.cells, s.f, s.k, terms, store, s.th);
@@ -147,11 +150,14 @@ void pass(benchmark::State& state, const Terms& terms, bool record = false) {
 template <class Terms>
 void replay(benchmark::State& state, const Terms& terms) {
   Setup s(state);
-  pair_loop_recording<2>(
-      s.b.cells, s.f, s.k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {}, s.th, s.list);
+  for (int i = 0; i < 2; ++i) {  // the second recording has the slots the first found it needs
+    s.list.prepare(s.b.ps.size());
+    pair_loop_recording<2>(
+        s.b.cells, s.f, s.k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {}, s.th, s.list);
+  }
   for (auto _ : state) {
     list_pair_loop<2>(
-        s.list, s.b.cells, s.f, s.k, terms,
+        s.list, s.b.ps.size(), s.f, s.k, terms,
         [&](std::size_t a, const Accumulator<2>& acc) { s.out[a] = acc.drho + acc.M[0]; }, s.th);
     benchmark::ClobberMemory();
   }

@@ -5,7 +5,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <bit>
 #include <map>
 #include <random>
 #include <set>
@@ -167,14 +166,11 @@ TEST(CellList, ThreadedBuildGivesTheSerialOrder) {
 }
 
 namespace {
-// Every block a gatherer hands on, in order: which pairs, F and W; and the
-// row of bits it marks, a bit per candidate (what a neighbour list records).
+// Every block a gatherer hands on, in order: which pairs, F and W.
 struct BlockLog {
-  static constexpr bool kRecords = true;
   std::vector<std::vector<std::uint32_t>> b;
   std::vector<std::vector<double>> F, W;
-  std::vector<std::uint64_t> row = std::vector<std::uint64_t>(8, 0);  // room for 512 candidates
-  std::uint64_t* begin(std::size_t, std::size_t) { return row.data(); }
+  void begin(std::size_t) const {}
   void block(std::size_t, const detail::PairBlock& blk) {
     b.emplace_back(blk.b, blk.b + blk.n);
     F.emplace_back(blk.F, blk.F + blk.n);
@@ -211,8 +207,6 @@ TEST(CellList, VectorCandidateTestFormsTheScalarBlocks) {
         BlockLog vec, ref;
         detail::Gatherer<2, WendlandC2<2>, WSum, BlockLog> gv(f, k, terms, vec, s * s, a);
         detail::Gatherer<2, WendlandC2<2>, WSum, BlockLog> gr(f, k, terms, ref, s * s, a);
-        gv.bits = vec.begin(0, a);
-        gr.bits = ref.begin(0, a);
         // Two ranges per row, as a stencil gives several cells.
         gv.candidates(b0, b0 + len);
         gv.candidates(b0 + 100, b0 + 100 + len / 2);
@@ -223,13 +217,6 @@ TEST(CellList, VectorCandidateTestFormsTheScalarBlocks) {
         ASSERT_EQ(vec.b, ref.b) << "a " << a << " start " << b0 << " length " << len;
         ASSERT_EQ(vec.F, ref.F);
         ASSERT_EQ(vec.W, ref.W);
-        // The same bits, one per pair: the vector form's four at a time
-        // straddle words where the scalar form's single bits do not.
-        ASSERT_EQ(vec.row, ref.row) << "a " << a << " start " << b0 << " length " << len;
-        std::size_t marked = 0, kept = 0;
-        for (const auto w : ref.row) marked += static_cast<std::size_t>(std::popcount(w));
-        for (const auto& blk : ref.b) kept += blk.size();
-        ASSERT_EQ(marked, kept);
         const auto v = gv.sum.total(), r = gr.sum.total();
         ASSERT_EQ(v.num, r.num);
         ASSERT_EQ(v.den, r.den);
@@ -242,7 +229,6 @@ TEST(CellList, VectorCandidateTestFormsTheScalarBlocks) {
   EXPECT_GT(pairs, 40u * 4 * 17 * 26) << "the cloud is dense: most candidates are pairs";
   BlockLog at_radius;
   detail::Gatherer<2, WendlandC2<2>, WSum, BlockLog> g(f, k, terms, at_radius, s * s, 0);
-  g.bits = at_radius.begin(0, 0);
   g.candidates(1, 2);
   g.flush();
   EXPECT_TRUE(at_radius.b.empty() || at_radius.b[0].empty()) << "a pair at exactly 2h is outside the support";

@@ -225,68 +225,65 @@ TEST(PairTerms, FastLoopEqualsReferenceLoop) {
 TEST(PairTerms, NeighbourListReplayEqualsCellLoopBitwise) {
   // The continuity pass replays the force pass's pairs in the cell-loop
   // order with the same F: every sum is the same sequence of the same
-  // floating-point operations, so the results are equal to the bit. The
-  // last 60 particles are a halo (the neighbours a rank receives), so the
-  // rows also mark candidates of the cells' halo ranges.
+  // floating-point operations, so the results are equal to the bit.
   ParticleSet<2> ps = cloud(13);
-  ps.set_owned(ps.size() - 60);
   CellList<2> cl = cells_for(ps);
   const WendlandC2<2> k{kH};
-  NeighbourList<2> list;
-  Result force;
-  force.ax.assign(ps.size(), 0);
-  pair_loop_recording<2>(
-      cl, field_view(ps), k, kImproved, [&](std::size_t a, const Accumulator<2>& acc) { force.ax[a] = acc.a[0]; },
-      Threading::openmp, list);
-  ASSERT_TRUE(list.valid());
-  EXPECT_EQ(force.ax, run(ps, &cl, k, kImproved, Threading::serial).ax) << "recording changed the force sums";
-  // The bits set are exactly the pairs within the support: every owned a
-  // with every particle b (a itself included) closer than 2h.
-  std::size_t pairs = 0;
-  for (std::size_t a = 0; a < ps.owned(); ++a)
-    for (std::size_t b = 0; b < ps.size(); ++b) {
-      const double dx = ps.x(0)[a] - ps.x(0)[b], dy = ps.x(1)[a] - ps.x(1)[b];
-      pairs += dx * dx + dy * dy < k.support() * k.support() ? 1 : 0;
+  NeighbourList<2> list{2};  // 2 pairs per particle assumed: the first recording overflows
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    list.prepare(ps.size());
+    Result force;
+    force.ax.assign(ps.size(), 0);
+    pair_loop_recording<2>(
+        cl, field_view(ps), k, kImproved, [&](std::size_t a, const Accumulator<2>& acc) { force.ax[a] = acc.a[0]; },
+        Threading::openmp, list);
+    if (attempt == 0) {
+      EXPECT_FALSE(list.valid()) << "a pool sized for 2 pairs per particle cannot hold ~20";
+      continue;
     }
-  EXPECT_EQ(list.pairs(), pairs);
-  EXPECT_GT(pairs, 10 * ps.owned()) << "the cloud's particles have about 19 neighbours";
-  std::vector<double> replay(ps.size());
-  list_pair_loop<2>(
-      list, cl, field_view(ps), k, TermList<2, Continuity<2>>{},
-      [&](std::size_t a, const Accumulator<2>& acc) { replay[a] = acc.drho; }, Threading::openmp);
-  EXPECT_EQ(replay, run(ps, &cl, k, TermList<2, Continuity<2>>{}, Threading::serial).drho);
+    ASSERT_TRUE(list.valid()) << "prepare() must grow the list after an overflow";
+    EXPECT_EQ(force.ax, run(ps, &cl, k, kImproved, Threading::serial).ax) << "recording changed the force sums";
+    std::vector<double> replay(ps.size());
+    list_pair_loop<2>(
+        list, ps.size(), field_view(ps), k, TermList<2, Continuity<2>>{},
+        [&](std::size_t a, const Accumulator<2>& acc) { replay[a] = acc.drho; }, Threading::openmp);
+    EXPECT_EQ(replay, run(ps, &cl, k, TermList<2, Continuity<2>>{}, Threading::serial).drho);
+  }
 }
 
 TEST(PairTerms, NeighbourListRowsDoNotDependOnThreads) {
-  // A row's place is fixed by the cell ranges, what it holds by the
-  // positions: at 1 and 3 threads every word is the same, and so is a replay.
-  // Recorded twice into the same list at 3 threads, after a recording of
-  // another cloud left other bits in its words: the recorder must clear them.
-  ParticleSet<2> ps = cloud(17), other = cloud(5, 30, 24);
-  CellList<2> cl = cells_for(ps), cl_other = cells_for(other);
+  // The pool's pages go to whichever thread asks first, so where a row lies
+  // changes from run to run; what it holds must not: every particle's pairs,
+  // in the cell loop's order, at 1 and 3 threads. Sized
+  // first for 2 pairs per particle, each list overflows once (the recording
+  // going on without room), then holds its ~11,000 pairs in pages of 256 pairs
+  // at 3 threads (about 13 rows), so many rows move to a fresh page part way
+  // (the copy that keeps a row whole).
+  ParticleSet<2> ps = cloud(17);
+  CellList<2> cl = cells_for(ps);
   const WendlandC2<2> k{kH};
-  const TermList<2, Continuity<2>> terms{};
-  auto record = [&](int threads, NeighbourList<2>& list, const ParticleSet<2>& p, const CellList<2>& c) {
+  auto record = [&](int threads, NeighbourList<2>& list) {
     omp_set_num_threads(threads);
-    pair_loop_recording<2>(
-        c, field_view(p), k, terms, [](std::size_t, const Accumulator<2>&) {}, Threading::openmp, list);
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      list.prepare(ps.size());
+      pair_loop_recording<2>(
+          cl, field_view(ps), k, TermList<2, Continuity<2>>{}, [](std::size_t, const Accumulator<2>&) {},
+          Threading::openmp, list);
+    }
   };
   const int threads_before = max_threads();
-  NeighbourList<2> one, three;
-  record(1, one, ps, cl);
-  record(3, three, other, cl_other);
-  record(3, three, ps, cl);
-  std::vector<double> drho(ps.size());
-  list_pair_loop<2>(
-      three, cl, field_view(ps), k, terms, [&](std::size_t a, const Accumulator<2>& acc) { drho[a] = acc.drho; },
-      Threading::openmp);
+  NeighbourList<2> one{2}, three{2};
+  record(1, one);
+  record(3, three);
   omp_set_num_threads(threads_before);
+  ASSERT_TRUE(one.valid()) << "the second recording must fit";
+  ASSERT_TRUE(three.valid()) << "the second recording must fit";
+  EXPECT_GT(three.pairs(), 10 * ps.size()) << "the cloud's particles have about 19 neighbours";
   EXPECT_EQ(three.pairs(), one.pairs());
-  for (std::size_t r = 0; r < cl.cells(); ++r) {
-    ASSERT_EQ(three.words(r), one.words(r)) << "cell " << r;
-    for (std::uint32_t i = 0; i < cl.end(r) - cl.begin(r); ++i)
-      for (std::uint32_t w = 0; w < one.words(r); ++w)
-        ASSERT_EQ(three.row(r, i)[w], one.row(r, i)[w]) << "cell " << r << ", particle " << i << ", word " << w;
+  for (std::size_t a = 0; a < ps.size(); ++a) {
+    ASSERT_EQ(three.count(a), one.count(a)) << "particle " << a;
+    for (int j = 0; j < one.count(a); ++j) {
+      ASSERT_EQ(three.index(a)[j], one.index(a)[j]) << "particle " << a << ", pair " << j;
+    }
   }
-  EXPECT_EQ(drho, run(ps, &cl, k, terms, Threading::serial).drho);
 }

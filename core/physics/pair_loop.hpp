@@ -133,15 +133,10 @@ struct PairBlock {
   PairBlock() : n(0) {}  // NOLINT(cppcoreguidelines-pro-type-member-init): see above
 };
 
-/// What a loop tells an observer (the neighbour-list recorder): where to
-/// mark which of particle a's candidates lie within the support. begin(cell,
-/// a) returns a zeroed row of bits, one per candidate in the order the loop
-/// tests them (the stencil's cells, owned before halo, by index); the loop
-/// sets the bit of every candidate it keeps. kRecords false: no row, no cost.
-/// block(a, blk) sees each block of pairs as it is summed.
+/// What a loop tells an observer (the neighbour-list recorder): a particle's
+/// pairs start, then arrive a block at a time in summation order.
 struct NoObserver {
-  static constexpr bool kRecords = false;
-  std::uint64_t* begin(std::size_t, std::size_t) const { return nullptr; }
+  void begin(std::size_t) const {}
   void block(std::size_t, const PairBlock&) const {}
 };
 
@@ -157,9 +152,6 @@ struct Gatherer {
   std::size_t a;
   PairBlock blk;
   Summer<D, Terms> sum;
-  static constexpr bool kRecords = Observer::kRecords;
-  std::uint64_t* bits = nullptr;  // the observer's row: a bit per candidate tested
-  std::size_t pos = 0;            // the next candidate's bit
 
   Gatherer(const FieldView<D>& f_, const Kernel& k, const Terms& t, Observer& o, double s2_, std::size_t a_)
       : f(f_), kernel(k), terms(t), observer(o), s2(s2_), a(a_) {}
@@ -187,12 +179,7 @@ struct Gatherer {
       }
       blk.b[blk.n] = b;
       blk.r2[blk.n] = r2;
-      const bool keep = r2 < s2;
-      blk.n += keep ? 1 : 0;
-      if constexpr (kRecords) {
-        bits[pos >> 6] |= std::uint64_t{keep} << (pos & 63);
-        ++pos;
-      }
+      blk.n += r2 < s2 ? 1 : 0;
       if (blk.n == kBlock) flush();
     }
   }
@@ -220,15 +207,6 @@ struct Gatherer {
       const __m128i bytes = _mm_load_si128(reinterpret_cast<const __m128i*>(pk.bytes.data()));
       _mm_storeu_si128(reinterpret_cast<__m128i*>(blk.b + n), _mm_shuffle_epi8(ids, bytes));
       n += std::popcount(static_cast<unsigned>(m));
-      if constexpr (kRecords) {
-        // The four bits at pos; those past a word's end go to the next word,
-        // which the row has (they are candidates of this range).
-        const std::size_t w = pos >> 6;
-        const unsigned sh = static_cast<unsigned>(pos & 63);
-        bits[w] |= static_cast<std::uint64_t>(m) << sh;
-        if (sh > 64 - kCandidateWidth) bits[w + 1] |= static_cast<std::uint64_t>(m) >> (64 - sh);
-        pos += kCandidateWidth;
-      }
       if (n >= kBlock) {
         blk.n = kBlock;
         flush();
@@ -282,8 +260,7 @@ struct Gatherer {
 /// For every owned particle a (in cell order), accumulate `terms` over all
 /// neighbours b within the kernel support (a itself included), in the order
 /// (stencil cell, owned before halo, id), then call store(a, acc).
-/// `observer`, when given, marks which candidates were kept
-/// (neighbour_list.hpp records them).
+/// `observer`, when given, sees every pair (neighbour_list.hpp records them).
 template <int D, class Kernel, class Terms, class Store, class Observer = detail::NoObserver>
 void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& kernel, const Terms& terms, Store&& store,
                Threading threading, Observer&& observer = {}) {
@@ -297,8 +274,7 @@ void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& ke
     const auto stencil = cells.stencil(static_cast<std::size_t>(r));
     for (auto a = b0; a < e0; ++a) {
       detail::Gatherer<D, Kernel, Terms, std::remove_reference_t<Observer>> g(f, kernel, terms, observer, s2, a);
-      if constexpr (std::remove_reference_t<Observer>::kRecords)
-        g.bits = observer.begin(static_cast<std::size_t>(r), a);
+      observer.begin(a);
       for (const auto nb : stencil) {
         if (nb < 0) continue;
         const auto cell = static_cast<std::size_t>(nb);

@@ -37,7 +37,11 @@ class ImprovedScheme final : public Scheme {
         corrected_{{PressureCorrected<D>{}, std::get<1>(momentum_.terms)}},
         corrects_(s.scheme.gradient_correction != GradientCorrection::none),
         fuses_(s.scheme.regularises() && !corrects_),
-        corrected_from_(corrected_from(s)) {}
+        corrected_from_(corrected_from(s)),
+        // The support's area in particle areas, pi (2h/dp)^2, is a little
+        // more than the pairs of a settled lattice (28 against 25 at h =
+        // 1.5 dp, 50 against 45 at 2 dp): the first step's recording fits.
+        list_(static_cast<int>(std::ceil(3.14159265358979 * 4.0 * s.particles.h_over_dp * s.particles.h_over_dp))) {}
   const char* name() const override { return name_; }
   const char* kernel_name() const override { return "wendland-c2"; }
   const char* integrator_name() const override { return SymplecticEuler::name; }
@@ -188,7 +192,8 @@ class ImprovedScheme final : public Scheme {
   bool fuses_;
   double corrected_from_;
   // Pairs of the force pass (or of the correction pass), replayed by the
-  // passes after it.
+  // passes after it; sized from the kernel (the constructor), then from the
+  // pairs each recording found.
   NeighbourList<D> list_;
   // The step's wall images (walls.model = "ghosts").
   WallImages images_;

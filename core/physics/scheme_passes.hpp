@@ -41,7 +41,8 @@ void run_pass(StepContext& ctx, const Kernel& k, const Terms& terms, Store&& sto
 template <class Kernel, class Terms, class Store>
 void replay_or_run(StepContext& ctx, const Kernel& k, const Terms& terms, Store&& store, const NeighbourList<D>* list) {
   if (list && list->valid())
-    list_pair_loop<D>(*list, ctx.cells, field_view(ctx.state.particles), k, terms, store, ctx.threading);
+    list_pair_loop<D>(*list, ctx.state.particles.owned(), field_view(ctx.state.particles), k, terms, store,
+                      ctx.threading);
   else
     run_pass(ctx, k, terms, store);
 }
@@ -54,6 +55,7 @@ void recording_pass(StepContext& ctx, const Kernel& k, const Terms& terms, Store
     run_pass(ctx, k, terms, store);
     return;
   }
+  list->prepare(ctx.state.particles.owned());
   pair_loop_recording<D>(ctx.cells, field_view(ctx.state.particles), k, terms, store, ctx.threading, *list);
 }
 

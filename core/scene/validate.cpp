@@ -60,8 +60,8 @@ std::string num(double v) {
 /// Bytes per particle at a run's peak: the particle columns, cells and
 /// buffers (380, the conventional scheme's measured peak), with the pairs
 /// and images on top. For the reef tank at 287,714 particles this gives
-/// 380, 394, 427 and 437 bytes against the 381, 393, 401 and 420 measured
-/// for conventional, improved (h = 1.5 dp) and delta-plus (h = 2 and 2.5 dp)
+/// 380, 697 and 960 bytes against the 381, 698 and 927 measured for
+/// conventional, improved (h = 1.5 dp) and delta-plus (h = 2 dp)
 /// (perf/speed.md). It bounds what a machine can run; `reefsph check`
 /// estimates a run's own peak more closely.
 double peak_bytes_per_particle(const Scene& sc) { return 380.0 + pair_and_image_bytes_per_particle(sc); }
@@ -72,10 +72,8 @@ double pairs_per_particle(double h_over_dp) { return 0.9 * std::numbers::pi * 4.
 
 double pair_and_image_bytes_per_particle(const Scene& sc) {
   double b = 0.0;
-  // The recorded pairs: a bit per candidate, 9 (2h/dp)^2 of them, in whole
-  // 64-bit words (half a word of rounding on average).
-  const double h = sc.particles.h_over_dp;
-  if (sc.scheme.name != SchemeKind::conventional) b += 8.0 * (36.0 * h * h / 64.0 + 0.5);
+  // The neighbour's index (4 bytes) per pair; a row's start and count.
+  if (sc.scheme.name != SchemeKind::conventional) b += 4.0 * pairs_per_particle(sc.particles.h_over_dp) + 12.0;
   if (sc.walls.model == WallModel::ghosts) b += 25.0;
   return b;
 }
