@@ -5,7 +5,7 @@
 # each binary; every row of the CSV files and every dataset of the HDF5 files
 # (snapshots and the final checkpoint) must be equal to the bit. Wall times
 # and versions live in run.json, which is not compared, and in the
-# checkpoint's metadata, compared without them (and its wall seconds).
+# checkpoint's metadata, compared without them (and its wall-clock times).
 #
 # Usage: perf/same_bits.sh OLD_BINARY NEW_BINARY [WORK_DIR]
 # Exit 0 when every run matches, 1 when one differs.
@@ -51,7 +51,8 @@ for fn in files:
         for k in da:
             x, y = da[k], db[k]
             if k.split("/")[-1] == "meta":  # the checkpoint's JSON: versions and dates apart
-                strip = lambda m: {q: v for q, v in json.loads(bytes(m)).items() if q not in ("code_version", "written", "wall_seconds")}
+                strip = lambda m: {q: v for q, v in json.loads(bytes(m)).items()
+                                   if q not in ("code_version", "written") and not q.endswith("wall_seconds")}
                 x, y = json.dumps(strip(x), sort_keys=True), json.dumps(strip(y), sort_keys=True)
             same = x.tobytes() == y.tobytes() if hasattr(x, "tobytes") else x == y
             if not same:

@@ -183,20 +183,15 @@ PROBLEMS = {
             + [("delta-plus c0=8 10 periods", ["scheme.name=delta-plus", "particles.h_over_dp=2.0", "fluid.c0=8",
                                                "time.end=8.5"])],
             # What a scene gets that names delta-plus and sets nothing else
-            # (h = 2.5 dp, c0 "auto", then 10 sqrt(2 g H) = 16.6 m/s, dt
-            # twice eq. (11)), over ten periods.
+            # (h = 2.5 dp, c0 "auto", dt twice eq. (11)), over ten periods.
+            # What "auto" gives depends on the binary: 16.6 m/s with the
+            # first rule (10 sqrt(2 g H)), 23.4 with a floor of 20 sqrt(g D)
+            # and 37.6 with today's 30 sqrt(g D); the CSV's rows labelled
+            # "..., c0 floor" and "..., c0 floor 30" were this sweep under
+            # the latter two.
             "defaults": [("delta-plus defaults 10 periods", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
                                                              "fluid.c0=auto", "time.dt_factor=0.2",
                                                              "time.end=8.5"])],
-            # The same after c0 "auto" took 20 sqrt(g D) as its floor (23.4
-            # m/s here, against 16.6 before).
-            "defaults-c0floor": [("delta-plus defaults 10 periods, c0 floor", [
-                "scheme.name=delta-plus", "particles.h_over_dp=2.5", "fluid.c0=auto", "time.dt_factor=0.2",
-                "time.end=8.5"])],
-            # And with the floor at 30 sqrt(g D): 35.2 m/s.
-            "defaults-c0floor30": [("delta-plus defaults 10 periods, c0 floor 30", [
-                "scheme.name=delta-plus", "particles.h_over_dp=2.5", "fluid.c0=auto", "time.dt_factor=0.2",
-                "time.end=8.5"])],
             "dt": [(f"delta-plus dt_factor={f}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
                                                   f"time.dt_factor={f}", "time.end=4.25"]) for f in (0.1, 0.3, 0.4)],
             # Delta-SPH's diffusion (delta h c0) at the scene's c0 = 12 m/s:
@@ -248,15 +243,13 @@ PROBLEMS = {
             "full": _grid(["improved", "delta-plus"], [0.025, 0.0125], {"delta-plus": [1.25, 2.0]}),
             "fine": _grid(["improved", "delta-plus"], [0.00625], {"delta-plus": [1.25, 2.0]}),
             # A still tank that names delta-plus and sets nothing else (h =
-            # 2.5 dp, c0 "auto", dt twice eq. (11)), for a minute.
+            # 2.5 dp, c0 "auto", dt twice eq. (11)), for a minute. "auto"
+            # gave 22.1 m/s here with its first rule and 31.3 with a floor
+            # of 20 sqrt(g D) (the CSV's row "..., c0 floor"); today's 30
+            # sqrt(g D) gives 47.0.
             "defaults": [("delta-plus defaults 60 s", ["scheme.name=delta-plus", "particles.dp=0.0125",
                                                        "particles.h_over_dp=2.5", "fluid.c0=auto",
                                                        "time.dt_factor=0.2", "time.end=60"])],
-            # The same after c0 "auto" took 20 sqrt(g D) as its floor (31.3
-            # m/s here, against 22.1 before).
-            "defaults-c0floor": [("delta-plus defaults 60 s, c0 floor", [
-                "scheme.name=delta-plus", "particles.dp=0.0125", "particles.h_over_dp=2.5", "fluid.c0=auto",
-                "time.dt_factor=0.2", "time.end=60"])],
             # Which of the three defaults moves the pressure (20 s).
             "defaults-parts": [
                 ("delta-plus h=2.5dp c0=50", ["scheme.name=delta-plus", "particles.dp=0.0125", "particles.h_over_dp=2.5",
