@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 #include "sim_support.hpp"
@@ -119,4 +120,49 @@ TEST(Hydrostatic, ImprovedSchemeHoldsStillWater) {
   // Kinetic energy decays: the start-up transient peaks in the first second;
   // what is left after 2.5 s is below half of that peak (measured: a fifth).
   EXPECT_LT(ke_late, 0.5 * ke_early);
+}
+
+// particles.mass: still water on the lattice, compressed by its own weight
+// (rho = rho0 + rho0 g (H - y) / c0^2, compression eps = g (H - y) / c0^2),
+// is held up by the SPH pressure gradient only as well as the particles'
+// volumes m / rho match the lattice's dp^2. Momentum (5) over a regular
+// lattice with p linear in y gives, to first order in eps (a lattice sum
+// for each of sum dp^2 grad W = 0 and sum dp^2 f_b grad W = grad f):
+// - m = rho0 dp^2: a_y = g ((rho0 / rho)^2 (1 - 2 eps) - 1) = -4 g eps;
+// - m = rho dp^2: a_y = g (rho0 / rho - 1) = -g eps, what is left being the
+//   linear initial pressure's own departure from the compressible profile.
+// The first step's accelerations of the interior particles (more than one
+// support from the walls and the surface) are compared with these, at c0 =
+// 8 m/s (eps = 3.8% at the bed) so that the difference stands well above the
+// lattice-sum error of h = 2.5 dp (M_yy = 1.000); the bound of +-0.5 g eps is
+// half the gap to the next candidate (-2 g eps, a single missing factor).
+TEST(Hydrostatic, InitialDensityMassBalancesTheCompressedColumn) {
+  for (const char* mass : {"rho0", "initial-density"}) {
+    const Scene sc = builtin("hydrostatic", {"scheme.name=delta-plus", "particles.dp=0.0125", "particles.h_over_dp=2.5",
+                                             "fluid.c0=8", std::string("particles.mass=") + mass});
+    const double H = sc.water[0].surface, L = 0.5, s = 2 * sc.h(), g = sc.fluid.g, c2 = sc.fluid.c0 * sc.fluid.c0;
+    SerialDomain dom;
+    Simulation sim(sc, dom, Threading::serial);
+    // The accelerations are those of r^0, where the particles started (by id:
+    // the step may reorder them).
+    std::map<std::uint64_t, Vec2> start;
+    {
+      const auto& ps0 = sim.state().particles;
+      for (std::size_t i = 0; i < ps0.owned(); ++i) start[ps0.id()[i]] = Vec2(ps0.x(0)[i], ps0.x(1)[i]);
+    }
+    sim.step();
+    const auto& ps = sim.state().particles;
+    double ratio = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < ps.owned(); ++i) {
+      const Vec2 r = start.at(ps.id()[i]);
+      if (r.x() < s || r.x() > L - s || r.y() < s || r.y() > H - s) continue;
+      ratio += ps.acc(1)[i] / (g * g * (H - r.y()) / c2);
+      ++n;
+    }
+    ASSERT_GT(n, 100);
+    ratio /= n;
+    RecordProperty(std::string("ay_over_g_eps_") + mass, std::to_string(ratio));
+    EXPECT_NEAR(ratio, std::string(mass) == "rho0" ? -4.0 : -1.0, 0.5) << mass;
+  }
 }

@@ -130,7 +130,7 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
     ps.p()[i] = p;
     ps.rho()[i] = fl.rho0 + p / (fl.c0 * fl.c0);
     ps.rho_half()[i] = ps.rho()[i];
-    ps.m()[i] = fl.rho0 * dp * dp;
+    ps.m()[i] = (scene.particles.mass == ParticleMass::initial_density ? ps.rho()[i] : fl.rho0) * dp * dp;
     ps.id()[i] = i;
   }
   return ps;

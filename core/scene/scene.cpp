@@ -99,6 +99,7 @@ const std::vector<Key<ParticleParams>>& ParticleParams::keys() {
               "sloping or curved wall the lattice otherwise leaves gaps (about dp/2 wide) that the water settles "
               "into at the start, lowering the still-water level by a fraction of dp (0.15 dp over the reef "
               "tank). On walls aligned with the lattice nothing changes"),
+      choice<P>("mass", &P::mass, ParticleMass::rho0, "what each particle weighs:"),
   };
   return k;
 }

@@ -47,12 +47,29 @@ struct FluidParams {
   static const std::vector<Key<FluidParams>>& keys();
 };
 
+/// particles.mass: what each particle of the lattice weighs.
+enum class ParticleMass { rho0, initial_density };
+
+template <>
+struct Choices<ParticleMass> {
+  static constexpr std::array list{
+      Choice<ParticleMass>{ParticleMass::rho0, "rho0",
+                           "m = rho0 dp^2 for every particle (the paper's reading): a particle compressed by the "
+                           "initial pressure has the volume m / rho < dp^2 while it stands on the lattice."},
+      Choice<ParticleMass>{ParticleMass::initial_density, "initial-density",
+                           "m = rho dp^2 with rho the particle's initial hydrostatic density: the volumes m / rho "
+                           "are the lattice's dp^2 everywhere, so the kernel sums read the still water's pressure "
+                           "gradient without a bias of the order of the compression g D / c0^2 (not in the "
+                           "paper)."}};
+};
+
 /// [particles]
 struct ParticleParams {
   double dp = 0.0;                         // lattice spacing, m
   double h_over_dp = 0.0;                  // h = h_over_dp * dp
   double min_wall_distance_over_dp = 0.0;  // lattice points closer to a wall are dropped...
   bool fill_wall_gaps = false;             // ...or moved out to that distance where there is room
+  ParticleMass mass = ParticleMass::rho0;  // what each particle weighs
   static const std::vector<Key<ParticleParams>>& keys();
 };
 
