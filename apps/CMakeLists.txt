@@ -8,6 +8,7 @@ add_custom_target(reefsph_version_file
 add_library(reefsph_app STATIC
   estimate.cpp
   fault_injection.cpp
+  record_files.cpp
   resume.cpp
   run_driver.cpp
   run_outputs.cpp

@@ -35,20 +35,6 @@ std::string utc_now() {
   return buf;
 }
 
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream o(tmp);
-    o << text;
-    if (!o) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + tmp);
-    }
-  }
-  std::filesystem::rename(tmp, path);
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -146,6 +132,7 @@ class RunDriver {
   std::unique_ptr<WaveRecorder> waves_;
   std::unique_ptr<SnapshotWriter> snaps_;
   std::unique_ptr<CheckpointWriter> checkpoints_;
+  std::optional<RecordFiles> records_;  // rank 0's
   long next_snap_ = 0, next_diag_ = 0, next_gauge_ = 0, next_checkpoint_ = 0;
   long steps_taken_ = 0;      // by this invocation, settling included
   double wall_before_ = 0.0;  // run-proper wall seconds of earlier invocations
@@ -255,6 +242,7 @@ void RunDriver::checkpoint(const char* phase) {
   static const std::vector<std::vector<double>> no_records;
   checkpoints_->write(sim_->state(), m.dump(), waves_ ? waves_->times() : none,
                       waves_ ? waves_->records() : no_records);
+  if (records_) records_->write(domain_);
   last_checkpoint_ = Clock::now();
   last_checkpoint_step_ = sim_->state().step;
   last_checkpoint_time_ = sim_->state().time;
@@ -346,6 +334,11 @@ int RunDriver::run_steps() {
     wall_before_ = resume_->meta.value("wall_seconds", 0.0);
     settle_wall_before_ = resume_->meta.value("settle_wall_seconds", 0.0);
   }
+  // The decomposition's records (balance.csv) carry the phase and its step.
+  const bool settle_now = sc_.settle.enabled && phase0 == "settle";
+  const long step0 = fresh ? 0 : resume_->checkpoint.state.step;
+  domain_.set_phase(settle_now ? "settle" : "run", step0);
+  if (writer_) records_.emplace(opt_.out, domain_, fresh, settle_now ? "settle" : "run", step0);
   const auto t_setup = Clock::now();
   sim_ = std::make_unique<Simulation>(sc_, domain_, opt_.threads > 1 ? Threading::openmp : Threading::serial,
                                       fresh ? nullptr : &resume_->checkpoint.state);
@@ -357,7 +350,6 @@ int RunDriver::run_steps() {
   install_stop_signals();
   started_ = last_checkpoint_ = Clock::now();
 
-  const bool settle_now = sc_.settle.enabled && phase0 == "settle";
   if (settle_now) {
     // Before t = 0: the lattice comes to rest, then the gauges are zeroed.
     if (!opt_.quiet && writer_)
@@ -370,6 +362,7 @@ int RunDriver::run_steps() {
     } catch (const StopRequested& s) {
       return stopped(s);
     }
+    domain_.set_phase("run", 0);
     nlohmann::ordered_json zeros = nlohmann::ordered_json::object();
     const auto& z = sim_->state().gauge_zero;
     for (std::size_t i = 0; i < z.size(); ++i) zeros[sc_.gauges.points[i].name] = z[i];
@@ -477,7 +470,7 @@ int RunDriver::run_steps() {
          wall > 0 ? static_cast<double>(steps - first_step) * static_cast<double>(particles) / wall : 0.0}};
   run_["parallel"] = parallel_summary(domain_, opt_.threads);
   if (writer_) {
-    for (const auto& [name, text] : domain_.records()) write_atomically(opt_.out / name, text);
+    records_->write(domain_);
     if (sim_->has_wave_maker() || !sc_.gauges.points.empty())
       write_atomically(opt_.out / "waves.json", waves_->analysis(*sim_).dump(2) + "\n");
   }

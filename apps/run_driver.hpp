@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/record_files.hpp"
 #include "core/run/domain.hpp"
 #include "core/scene/scene.hpp"
 #include "parallel/checkpoint.hpp"
@@ -52,9 +53,6 @@ void match_resume_point(Scene& scene, const ResumePoint& resume, const std::file
 
 /// The time now, UTC, as 2026-12-15T07:39:29Z.
 std::string utc_now();
-/// Write through a temporary file and a rename: never a half-written file
-/// (the temporary is removed when the write fails); std::runtime_error then.
-void write_atomically(const std::filesystem::path& path, const std::string& text);
 
 /// Run to scene.time.end on `domain` (every rank calls it), from the start
 /// or from `resume`; returns an ExitCode. Rank 0 writes the files, all ranks

@@ -104,6 +104,8 @@ void MpiDomain::decompose(const Grid<2>& grid, ParticleSet<2>& ps) {
   ps.set_owned(kept);
   const auto loads = slab_loads(counts_, start_);
   BalanceRecord r;
+  r.phase = phase_;
+  r.step = phase_step_;
   r.imbalance = r.imbalance_after = imbalance_of(loads);
   r.max_particles = *std::max_element(loads.begin(), loads.end());
   r.mean_particles = static_cast<double>(std::accumulate(loads.begin(), loads.end(), 0L)) / size_;
@@ -261,6 +263,7 @@ bool MpiDomain::rebalance(const ParticleSet<2>& ps, long step) {
   column_counts(ps, counts_);
   const auto loads = slab_loads(counts_, start_);
   BalanceRecord r;
+  r.phase = phase_;
   r.step = step;
   r.imbalance = r.imbalance_after = imbalance_of(loads);
   r.work_imbalance = imbalance_of(work_all_);
@@ -366,12 +369,13 @@ Report MpiDomain::summary() {
 }
 
 std::vector<std::pair<std::string, std::string>> MpiDomain::records() const {
-  std::string text = "step,imbalance,imbalance_after,work_imbalance,max_particles,mean_particles,moved\n";
+  std::string text = "step,imbalance,imbalance_after,work_imbalance,max_particles,mean_particles,moved,phase\n";
   char line[160];
   for (const auto& r : log_) {
-    std::snprintf(line, sizeof line, "%ld,%.6f,%.6f,%.6f,%ld,%.1f,%d\n", r.step, r.imbalance, r.imbalance_after,
+    std::snprintf(line, sizeof line, "%ld,%.6f,%.6f,%.6f,%ld,%.1f,%d,", r.step, r.imbalance, r.imbalance_after,
                   r.work_imbalance, r.max_particles, r.mean_particles, r.moved ? 1 : 0);
     text += line;
+    text += r.phase + "\n";
   }
   return {{"balance.csv", text}};
 }

@@ -25,6 +25,7 @@
 #include <mpi.h>
 
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include "core/run/domain.hpp"
@@ -37,7 +38,8 @@ namespace reefsph {
 /// ranks) before it, the imbalance of the measured compute time since the
 /// previous check, and whether the slab boundaries moved.
 struct BalanceRecord {
-  long step = 0;
+  std::string phase = "run";     // "settle" or "run"
+  long step = 0;                 // the phase's step count
   double imbalance = 1.0;        // max/mean owned particles, before any move
   double imbalance_after = 1.0;  // the same, for the boundaries in force after the check
   double work_imbalance = 1.0;   // max/mean compute seconds since the previous check
@@ -70,6 +72,10 @@ class MpiDomain final : public Domain {
   Report summary() override;
   /// balance.csv: one row per load-balance check, the first the initial split.
   std::vector<std::pair<std::string, std::string>> records() const override;
+  void set_phase(const std::string& phase, long step) override {
+    phase_ = phase;
+    phase_step_ = step;
+  }
   /// The load-balance checks so far.
   std::span<const BalanceRecord> balance_log() const { return log_; }
 
@@ -131,6 +137,8 @@ class MpiDomain final : public Domain {
   std::vector<long> counts_, counts_local_, timed_cost_;
   std::vector<double> work_all_;
   std::vector<BalanceRecord> log_;
+  std::string phase_ = "run";  // what set_phase() said last
+  long phase_step_ = 0;
   Clock::time_point last_check_ = Clock::now();
   double comm_at_last_check_ = 0.0;
 

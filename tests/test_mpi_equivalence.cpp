@@ -164,6 +164,70 @@ INSTANTIATE_TEST_SUITE_P(Runs, Restart,
                          ::testing::Values("restart_settle", "restart_np2_np3", "restart_sigterm", "restart_extend"),
                          [](const auto& param_info) { return param_info.param; });
 
+// balance.csv over both invocations of a resumed run: the rows the first
+// wrote before its checkpoint, then the resumed invocation's, starting with
+// its own initial split at the checkpoint's step; in (phase, step) order,
+// the settling phase's steps counted from 0 and the run proper's again. The
+// checks fall on every rebalance_interval-th step of each phase. Which
+// invocation wrote a row shows in its mean particles per rank: N / 2 on two
+// ranks, N / 3 on three (printed to 0.1, so within 0.05 x ranks).
+TEST(Restart, BalanceLogSpansEveryInvocation) {
+  for (const std::string run : {"restart_np2_np3", "restart_settle"}) {
+    const auto j = run_json("reef-tank", run);
+    const long every = j.at("parameters").at("parallel").at("rebalance_interval");
+    const long settle = j.at("settle").at("steps"), steps = j.at("derived").at("steps");
+    const auto& resumed = j.at("resumed").at(0);
+    const std::string ck_phase = resumed.at("phase");
+    const long ck_step = resumed.at("step");
+    // (phase, step, ranks) of every row, by the rule above: the checks of
+    // both phases, each before the checkpoint written by the first
+    // invocation (with its initial split, when it ran on several ranks), the
+    // resumed invocation's split, then its checks (one at the checkpoint's
+    // own step included: it comes at the start of the next step).
+    struct Row {
+      std::string phase;
+      long step;
+      int ranks;
+    };
+    auto before = [&](const std::string& phase, long step) {
+      return phase != ck_phase ? phase == "settle" : step < ck_step;
+    };
+    const int first_ranks = run == "restart_np2_np3" ? 2 : 1, resumed_ranks = run == "restart_np2_np3" ? 3 : 2;
+    std::vector<Row> checks;
+    for (long k = every; k < settle; k += every) checks.push_back({"settle", k, 0});
+    for (long k = every; k < steps; k += every) checks.push_back({"run", k, 0});
+    std::vector<Row> expected;
+    if (first_ranks > 1) {
+      expected.push_back({"settle", 0, first_ranks});
+      for (const auto& c : checks)
+        if (before(c.phase, c.step)) expected.push_back({c.phase, c.step, first_ranks});
+    }
+    expected.push_back({ck_phase, ck_step, resumed_ranks});
+    for (const auto& c : checks)
+      if (!before(c.phase, c.step)) expected.push_back({c.phase, c.step, resumed_ranks});
+    std::istringstream in(slurp(run_dir("reef-tank", run) / "balance.csv"));
+    std::string line;
+    std::getline(in, line);
+    ASSERT_EQ(line, "step,imbalance,imbalance_after,work_imbalance,max_particles,mean_particles,moved,phase");
+    double n = 0.0;  // particles
+    std::size_t i = 0;
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::istringstream fs(line);
+      for (std::string x; std::getline(fs, x, ',');) f.push_back(x);
+      ASSERT_EQ(f.size(), 8u) << run << ": " << line;
+      ASSERT_LT(i, expected.size()) << run << ": more rows than checks: " << line;
+      const Row& e = expected[i++];
+      EXPECT_EQ(f[7], e.phase) << run << ": " << line;
+      EXPECT_EQ(std::stol(f[0]), e.step) << run << ": " << line;
+      const double total = std::stod(f[5]) * e.ranks;
+      if (n == 0.0) n = total;
+      EXPECT_NEAR(total, n, 0.05 * e.ranks) << run << ": " << line << " (not " << e.ranks << " ranks' share)";
+    }
+    EXPECT_EQ(i, expected.size()) << run << ": rows missing";
+  }
+}
+
 // The dam-break runs must exercise what the equivalence is about: slab
 // boundaries that moved, and particles that crossed them both ways.
 TEST(Decomposition, DamBreakRunsRebalanceAndMigrateBothWays) {
@@ -186,7 +250,7 @@ TEST(Decomposition, ReefTankImbalanceStaysUnderTenPercent) {
     std::istringstream in(text);
     std::string line;
     std::getline(in, line);
-    ASSERT_EQ(line, "step,imbalance,imbalance_after,work_imbalance,max_particles,mean_particles,moved");
+    ASSERT_EQ(line, "step,imbalance,imbalance_after,work_imbalance,max_particles,mean_particles,moved,phase");
     int rows = 0;
     while (std::getline(in, line)) {
       const double imbalance = std::stod(line.substr(line.find(',') + 1));

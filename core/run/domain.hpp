@@ -64,8 +64,13 @@ class Domain {
   /// the load-balance summary; empty for one process.
   virtual Report summary() { return {}; }
   /// Files the decomposition keeps beside the results, as (name, text), e.g.
-  /// balance.csv; none for one process.
+  /// balance.csv; none for one process. Each is a CSV with a header and
+  /// `phase` and `step` columns, one row per event of this invocation.
   virtual std::vector<std::pair<std::string, std::string>> records() const { return {}; }
+  /// The phase of the run ("settle" or "run") and its step count that the
+  /// records from now on belong to: called before the first decompose() (a
+  /// resumed run's phase and step) and when the settling phase ends.
+  virtual void set_phase(const std::string& /*phase*/, long /*step*/) {}
 };
 
 /// One process owns everything; no halo.
