@@ -41,6 +41,9 @@ Report derived_values(Simulation& sim) {
   auto add = [&](const char* k, Value v) { r.values.emplace_back(k, std::move(v)); };
   add("particles", static_cast<long>(sim.global_particles()));
   add("particle_mass", s.fluid.rho0 * s.particles.dp * s.particles.dp);
+  if (s.particles.mass == ParticleMass::initial_density)
+    add("particle_mass_basis", std::string("rho0 dp^2; with particles.mass = \"initial-density\" each particle "
+                                           "weighs its initial density times dp^2 instead"));
   add("h", s.h());
   add("kernel_support", sim.scheme().support());
   add("c0", s.fluid.c0);

@@ -69,7 +69,10 @@ TEST(Config, DeltaPlusDefaultsAndThePapersSchemesUntouched) {
   // The sound speed from the scene (fluid.c0 = "auto") and twice eq. (11)'s
   // step, unless the scene gives them.
   EXPECT_TRUE(s.fluid.c0_auto);
-  EXPECT_DOUBLE_EQ(s.fluid.c0, 30.0 * std::sqrt(9.81 * 0.1));  // still water compressed by 0.11%
+  // With its particles weighed as their initial density (particles.mass),
+  // 15 sqrt(g D): still water compressed by 0.44%.
+  EXPECT_EQ(s.particles.mass, ParticleMass::initial_density);
+  EXPECT_DOUBLE_EQ(s.fluid.c0, 15.0 * std::sqrt(9.81 * 0.1));
   EXPECT_DOUBLE_EQ(s.time.dt_factor, 0.2);
   Config given = Config::from_string(kMinimal, "my.toml");
   for (const char* set : {"scheme.name=delta-plus", "fluid.c0=12", "time.dt_factor=0.1"}) given.set(set);
@@ -254,15 +257,22 @@ TEST(Config, AutoSoundSpeedIsTenTimesTheFastestFlow) {
   EXPECT_NE(s.fluid.c0_basis.find("30 sqrt(g D)"), std::string::npos) << s.fluid.c0_basis;
   // (Where the water's height is its depth, as in a dam break, the second
   // always wins: 10 sqrt(2) = 14.1 < 30.)
+  // With particles weighed as their initial density (delta-plus's
+  // particles.mass), whose still tank holds its pressure for a minute at 15
+  // sqrt(g D) (perf/still-water.md), the floor is 15 sqrt(g D): 0.44%.
   // With the wave maker: the reef tank's wave (A4, T = 2 s, 0.35 m deep:
   // L = 3.48 m, celerity 1.74 m/s, 10 x = 17.4 m/s; its orbital speed at the
-  // crest, H omega / (2 tanh(K d)), is 0.16 m/s) is slower than 30 sqrt(g
-  // 0.35) = 55.6 m/s, and the tank's deepest water (0.35 m) decides.
+  // crest, H omega / (2 tanh(K d)), is 0.16 m/s) is slower than 15 sqrt(g
+  // 0.35) = 27.8 m/s, and the tank's deepest water (0.35 m) decides.
   Config r = open_scene("reef-tank", {"fluid.c0=auto"});
   const Scene t = read_scene(r);
+  ASSERT_EQ(t.particles.mass, ParticleMass::initial_density);
   const double omega = 2.0 * std::numbers::pi / t.wave.period;
   EXPECT_LT(10.0 * omega / wave_number(omega, t.wave.depth, t.fluid.g), t.fluid.c0);
-  EXPECT_NEAR(t.fluid.c0, 30.0 * std::sqrt(9.81 * 0.35), 1e-9);
+  EXPECT_NEAR(t.fluid.c0, 15.0 * std::sqrt(9.81 * 0.35), 1e-9);
+  EXPECT_NE(t.fluid.c0_basis.find("15 sqrt(g D)"), std::string::npos) << t.fluid.c0_basis;
+  Config r0 = open_scene("reef-tank", {"fluid.c0=auto", "particles.mass=rho0"});
+  EXPECT_NEAR(read_scene(r0).fluid.c0, 30.0 * std::sqrt(9.81 * 0.35), 1e-9);
   EXPECT_NE(t.fluid.c0_basis.find("celerity"), std::string::npos) << t.fluid.c0_basis;
   // The paper's cases keep the numbers their scenes give.
   Config paper = open_scene("reef-tank", {});

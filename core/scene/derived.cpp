@@ -3,6 +3,7 @@
 /// step counts, and the sound speed of fluid.c0 = "auto".
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -24,12 +25,15 @@ long Scene::steps() const { return static_cast<long>(std::ceil(time.end / dt() -
 long Scene::settle_steps() const { return settle.enabled ? std::lround(settle.time / dt()) : 0L; }
 
 /// fluid.c0 = "auto" (FluidParams::keys() says what it is): the larger of
-/// ten times the fastest flow and 30 sqrt(g D) over the deepest water D.
-/// The second keeps the hydrostatic compression g D / c0^2 at 0.11%: in a
-/// still tank the particles' pressure reads high by about twice the
-/// compression and drifts up over a minute (perf/waves.md: 1.2% at 60 s
-/// with c0 = 22 m/s in 0.25 m of water, 1.0% with 31 m/s, 0.2 to 0.3% with
-/// 50 m/s, which is 32 sqrt(g D) there).
+/// ten times the fastest flow and k sqrt(g D) over the deepest water D. The
+/// second bounds the hydrostatic compression g D / c0^2 (1 / k^2): in a still
+/// tank the pressure reads high by about twice that with particles.mass =
+/// "rho0" (perf/waves.md: 1.2% at 60 s with c0 = 22 m/s in 0.25 m of water,
+/// 1.0% with 31 m/s), so k = 30 there; with "initial-density" by half of it,
+/// the compressed column's own extra weight, and at k = 15 the tank holds
+/// every target for a minute, no worse than at k = 20 (0.67% and 0.77% in the
+/// lower half at 60 s: shifting's slow drift, not c0, sets that;
+/// perf/still-water.md).
 void resolve_auto_c0(Scene& sc) {
   // Over the water regions: H, the largest height of water over a region's
   // bottom at its still level (a dam break's fall), and D, the deepest water
@@ -58,15 +62,18 @@ void resolve_auto_c0(Scene& sc) {
     U = std::sqrt(2.0 * sc.fluid.g * H);
     flow << "10 x sqrt(2 g H) = 10 x " << U << " m/s (H = " << H << " m, the water's height)";
   }
-  const double hydrostatic = 30.0 * std::sqrt(sc.fluid.g * D);
+  const int k = sc.particles.mass == ParticleMass::initial_density ? 15 : 30;
+  const double hydrostatic = k * std::sqrt(sc.fluid.g * D);
   sc.fluid.c0 = std::max(10.0 * U, hydrostatic);
   if (!(sc.fluid.c0 > 0.0))
     throw InputError(sc.source +
                      ": fluid.c0 = \"auto\" finds no flow speed in this scene (no wave, no water height or no "
                      "gravity): give c0 as a number");
   std::ostringstream basis;
-  basis << "the larger of " << flow.str() << " and 30 sqrt(g D) = " << hydrostatic << " m/s (D = " << D
-        << " m, the deepest water: hydrostatic compression g D / c0^2 of 0.11%)";
+  char compression[16];
+  std::snprintf(compression, sizeof compression, "%.2f%%", 100.0 / (k * k));
+  basis << "the larger of " << flow.str() << " and " << k << " sqrt(g D) = " << hydrostatic << " m/s (D = " << D
+        << " m, the deepest water: hydrostatic compression g D / c0^2 of " << compression << ")";
   sc.fluid.c0_basis = basis.str();
 }
 

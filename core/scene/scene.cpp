@@ -72,8 +72,10 @@ const std::vector<Key<FluidParams>>& FluidParams::keys() {
           "ten times the largest flow speed the scene can expect, so that the density varies by about "
           "1% ((U/c0)^2) (with a wave maker the larger of the linear celerity and the orbital speed at "
           "the crest, H omega / (2 tanh(K d)); otherwise sqrt(2 g H) over the water's height H, a dam "
-          "break's front), and 30 sqrt(g D) over the deepest water D, so that still water compresses "
-          "by 0.11% (at 0.5% a still tank's pressure read 1.2% high, perf/waves.md); `reefsph check` "
+          "break's front), and k sqrt(g D) over the deepest water D: k = 15 with `particles.mass = "
+          "\"initial-density\"` (delta-plus's default: still water compresses by 0.44% and a still tank "
+          "holds its pressure within 1% for a minute, perf/still-water.md), 30 with `\"rho0\"` (0.11%: "
+          "at 0.5% a still tank's pressure read 1.2% high, perf/waves.md); `reefsph check` "
           "prints the value and its basis. The wave's loss moves little with c0 (delta-plus: 1.5% per "
           "wavelength at 8 m/s, 1.7% at 12 in the long flume), its cost as c0"),
       number<P>("g", &P::g, 9.81, kNonNegative, "m/s^2", "gravity, acting along -y"),
@@ -99,7 +101,10 @@ const std::vector<Key<ParticleParams>>& ParticleParams::keys() {
               "sloping or curved wall the lattice otherwise leaves gaps (about dp/2 wide) that the water settles "
               "into at the start, lowering the still-water level by a fraction of dp (0.15 dp over the reef "
               "tank). On walls aligned with the lattice nothing changes"),
-      choice<P>("mass", &P::mass, ParticleMass::rho0, "what each particle weighs:"),
+      choice<P>(
+          "mass", &P::mass,
+          Default<ParticleMass, P>::from_scene("`\"initial-density\"` (delta-plus), `\"rho0\"` (the paper's schemes)"),
+          "what each particle weighs:"),
   };
   return k;
 }
@@ -383,6 +388,7 @@ Scene read_scene(Config& cfg) {
   read_keys(fluid, sc.fluid, FluidParams::keys());
   if (!root.has("particles")) root.fail("particles", "section [particles] with key 'dp' is required");
   sc.particles.h_over_dp = delta_plus ? 2.5 : 1.25;
+  sc.particles.mass = delta_plus ? ParticleMass::initial_density : ParticleMass::rho0;
   Section particles = root.table("particles");
   read_keys(particles, sc.particles, ParticleParams::keys());
   if (sc.scheme.name == SchemeKind::conventional) {
