@@ -125,13 +125,14 @@ std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_ov
     const char* source;
   } table[] = {
       {"delta-plus", 2.5, 10.0, 0.0, "long flume, 10 wavelengths, c0 = 8 m/s (perf/waves.md)"},
-      {"delta-plus", 2.5, 5.1, 0.0066, "long flume, 10 wavelengths, c0 = 12 m/s (perf/waves.md)"},
+      {"delta-plus", 2.5, 5.1, 0.0054, "long flume, 10 wavelengths, c0 = 12 m/s (perf/still-water.md)"},
       {"delta-plus", 2.0, 5.1, 0.0167, "long flume, 10 wavelengths, c0 = 12 m/s (perf/waves.md)"},
       {"delta-plus", 2.0, 8.0, 0.041, "CI flume, 1 wavelength (perf/waves.md)"},
       {"delta-plus", 2.0, 10.0, 0.026, "CI flume, 1 wavelength (perf/waves.md)"},
       {"delta-plus", 1.5, 5.0, 0.055, "CI flume, 1 wavelength (perf/waves.md)"},
       {"delta-plus", 1.5, 8.0, 0.043, "CI flume, 1 wavelength (perf/README.md)"},
       {"improved", 1.5, 5.1, 0.101, "long flume, 10 wavelengths (perf/waves.md)"},
+      {"improved", 1.25, 5.1, 0.103, "long flume, 10 wavelengths, c0 = 12 m/s (perf/still-water.md)"},
       {"improved", 1.5, 8.0, 0.132, "CI flume, 1 wavelength (perf/README.md)"},
       {"improved", 1.25, 8.0, 0.21, "CI flume, 1 wavelength (perf/README.md)"},
       {"conventional", 1.5, 8.0, 0.218, "CI flume, 1 wavelength (perf/README.md)"},

@@ -192,6 +192,14 @@ PROBLEMS = {
             "defaults": [("delta-plus defaults 10 periods", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
                                                              "fluid.c0=auto", "time.dt_factor=0.2",
                                                              "time.end=8.5"])],
+            # particles.mass = "initial-density" at c0 = 15 sqrt(g D) = 18.8
+            # m/s (D = 0.16 m), ten periods: does the mass change the wave?
+            "mass": [("delta-plus mass=initial-density c0=18.8 10 periods",
+                      ["scheme.name=delta-plus", "particles.h_over_dp=2.5", "fluid.c0=18.8", "time.dt_factor=0.2",
+                       "particles.mass=initial-density", "time.end=8.5"]),
+                     ("delta-plus mass=initial-density lambda=0.99 c0=18.8 10 periods",
+                      ["scheme.name=delta-plus", "particles.h_over_dp=2.5", "fluid.c0=18.8", "time.dt_factor=0.2",
+                       "particles.mass=initial-density", "scheme.shifting_surface_lambda=0.99", "time.end=8.5"])],
             "dt": [(f"delta-plus dt_factor={f}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
                                                   f"time.dt_factor={f}", "time.end=4.25"]) for f in (0.1, 0.3, 0.4)],
             # Delta-SPH's diffusion (delta h c0) at the scene's c0 = 12 m/s:
@@ -215,6 +223,21 @@ PROBLEMS = {
                                                  "particles.dp=0.0077777", "fluid.c0=8"]) for h in (2.0, 2.5)],
             "fine": [("delta-plus c0=8 h=2.5dp H/dp=10", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
                                                           "particles.dp=0.004", "fluid.c0=8"])],
+            # particles.mass = "initial-density", with shifting's surface
+            # threshold at 0.99 and as it is, at the scene's c0 = 12, H/dp = 5.1.
+            "mass": [("delta-plus mass=initial-density lambda=0.99", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
+                                                                     "particles.dp=0.0077777",
+                                                                     "particles.mass=initial-density",
+                                                                     "scheme.shifting_surface_lambda=0.99"]),
+                     ("delta-plus mass=initial-density", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
+                                                          "particles.dp=0.0077777", "particles.mass=initial-density"])],
+            # The paper's scheme on the same flume: its own h = 1.25 dp and the
+            # reef tank's former 1.5 dp at H/dp = 5.1 (the scene's c0 = 12),
+            # and 1.5 dp at H/dp = 10 (c0 = 8 as "fine"; 1.1e10 particle-steps).
+            "paper": [(f"improved h={h}dp", ["scheme.name=improved", f"particles.h_over_dp={h}",
+                                             "particles.dp=0.0077777"]) for h in (1.25, 1.5)]
+            + [("improved c0=8 h=1.5dp H/dp=10", ["scheme.name=improved", "particles.h_over_dp=1.5",
+                                                  "particles.dp=0.004", "fluid.c0=8"])],
         },
     },
     "dam-break": {
