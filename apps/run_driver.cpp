@@ -235,6 +235,10 @@ void RunDriver::checkpoint(const char* phase) {
   FileSizes sizes;
   if (diag_) sizes["diagnostics.csv"] = diag_->size();
   if (waves_) waves_->sizes(sizes);
+  if (records_) {
+    records_->write(domain_);
+    records_->sizes(domain_, sizes);
+  }
   m["files"] = sizes;
   m["wall_seconds"] = run_wall();
   m["settle_wall_seconds"] = settle_wall_before_ + (in_run_ ? 0.0 : seconds_since(started_));
@@ -242,7 +246,6 @@ void RunDriver::checkpoint(const char* phase) {
   static const std::vector<std::vector<double>> no_records;
   checkpoints_->write(sim_->state(), m.dump(), waves_ ? waves_->times() : none,
                       waves_ ? waves_->records() : no_records);
-  if (records_) records_->write(domain_);
   last_checkpoint_ = Clock::now();
   last_checkpoint_step_ = sim_->state().step;
   last_checkpoint_time_ = sim_->state().time;
@@ -336,9 +339,11 @@ int RunDriver::run_steps() {
   }
   // The decomposition's records (balance.csv) carry the phase and its step.
   const bool settle_now = sc_.settle.enabled && phase0 == "settle";
-  const long step0 = fresh ? 0 : resume_->checkpoint.state.step;
-  domain_.set_phase(settle_now ? "settle" : "run", step0);
-  if (writer_) records_.emplace(opt_.out, domain_, fresh, settle_now ? "settle" : "run", step0);
+  domain_.set_phase(settle_now ? "settle" : "run", fresh ? 0 : resume_->checkpoint.state.step);
+  if (writer_) {
+    const FileSizes files = fresh ? FileSizes{} : resume_->meta.at("files").get<FileSizes>();
+    records_.emplace(opt_.out, domain_, fresh ? nullptr : &files);
+  }
   const auto t_setup = Clock::now();
   sim_ = std::make_unique<Simulation>(sc_, domain_, opt_.threads > 1 ? Threading::openmp : Threading::serial,
                                       fresh ? nullptr : &resume_->checkpoint.state);
