@@ -361,7 +361,13 @@ int RunDriver::run_steps() {
       std::cerr << "reefsph: settling for " << sc_.settle.time << " s of simulated time before t = 0 ("
                 << sc_.settle_steps() << " steps)\n";
     try {
-      sim_->settle([&] { after_any_step("settle", false); });
+      // Checkpoints by simulated time on the settling's own clock (0 to
+      // settle.time), at the step whose [t - dt/2, t + dt/2) holds a multiple
+      // of the interval: no counter, so a resumed settling keeps the schedule.
+      sim_->settle([&] {
+        const double every = sc_.output.checkpoint_interval, t = sim_->state().time, half = 0.5 * sim_->dt();
+        after_any_step("settle", every > 0.0 && std::floor((t + half) / every) > std::floor((t - half) / every));
+      });
     } catch (const InstabilityError& e) {
       return unstable(e, "while settling: ");
     } catch (const StopRequested& s) {
@@ -406,11 +412,10 @@ int RunDriver::run_steps() {
     waves_->restore(resume_->checkpoint.gauge_times, resume_->checkpoint.gauge_records);
   }
 
-  const bool progress = !opt_.quiet && writer_ && isatty(STDERR_FILENO);
+  ProgressLine progress(!opt_.quiet && writer_ && isatty(STDERR_FILENO));
   const long first_step = sim_->state().step;
   in_run_ = true;
   run_started_ = Clock::now();
-  auto last_progress = run_started_;
   int code = kSuccess;
   std::string message;
   try {
@@ -433,19 +438,11 @@ int RunDriver::run_steps() {
       after_any_step("run", by_time);
       if (last && !diag) write_diagnostics();
       if (last && !snap) snaps_->write(sim_->state());
-      const auto now = Clock::now();
-      if (progress && (now - last_progress > std::chrono::milliseconds(500) || last)) {
-        last_progress = now;
-        const double el = std::chrono::duration<double>(now - run_started_).count();
-        const double rate = static_cast<double>(done) / el;
-        std::fprintf(stderr, "\r  t = %.4f s  %5.1f%%  %8.0f steps/s  ETA %s   ", sim_->state().time,
-                     100.0 * static_cast<double>(sim_->state().step) / static_cast<double>(sc_.steps()), rate,
-                     duration(static_cast<double>(total - done) / rate).c_str());
-      }
+      progress.update(done, total, sim_->state().time, sim_->state().step, sc_.steps());
     });
-    if (progress) std::fprintf(stderr, "\n");
+    progress.end();
   } catch (const InstabilityError& e) {
-    if (progress) std::fprintf(stderr, "\n");
+    progress.end();
     code = kUnstable;
     message = e.what();
     if (writer_) std::cerr << "reefsph: " << message << "\n";
@@ -460,19 +457,19 @@ int RunDriver::run_steps() {
   run_["status"] = code == kSuccess ? "completed" : "unstable";
   if (!message.empty()) run_["message"] = message;
   const double total_wall = wall_before_ + wall;
+  auto rate = [&](long n, double w) {
+    return w > 0 ? static_cast<double>(n) * static_cast<double>(particles) / w : 0.0;
+  };
   run_["timing"] = {{"setup_seconds", setup_s},
                     {"wall_seconds", total_wall},
                     {"steps", steps},
                     {"simulated_time", sim_->state().time},
                     {"snapshots", snaps_->count()},
-                    {"particle_steps_per_second",
-                     total_wall > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / total_wall : 0.0}};
+                    {"particle_steps_per_second", rate(steps, total_wall)}};
   if (!fresh)
-    run_["timing"]["this_invocation"] = {
-        {"wall_seconds", wall},
-        {"steps", steps - first_step},
-        {"particle_steps_per_second",
-         wall > 0 ? static_cast<double>(steps - first_step) * static_cast<double>(particles) / wall : 0.0}};
+    run_["timing"]["this_invocation"] = {{"wall_seconds", wall},
+                                         {"steps", steps - first_step},
+                                         {"particle_steps_per_second", rate(steps - first_step, wall)}};
   run_["parallel"] = parallel_summary(domain_, opt_.threads);
   if (writer_) {
     records_->write(domain_);

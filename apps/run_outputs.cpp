@@ -173,4 +173,18 @@ std::string duration(double s) {
   return buf;
 }
 
+void ProgressLine::update(long done, long total, double t, long step, long steps) {
+  const auto now = Clock::now();
+  if (!enabled_ || (now - last_ <= std::chrono::milliseconds(500) && done != total)) return;
+  last_ = now;
+  const double rate = static_cast<double>(done) / std::chrono::duration<double>(now - start_).count();
+  std::fprintf(stderr, "\r  t = %.4f s  %5.1f%%  %8.0f steps/s  ETA %s   ", t,
+               100.0 * static_cast<double>(step) / static_cast<double>(steps), rate,
+               duration(static_cast<double>(total - done) / rate).c_str());
+}
+
+void ProgressLine::end() const {
+  if (enabled_) std::fprintf(stderr, "\n");
+}
+
 }  // namespace reefsph

@@ -6,6 +6,7 @@
 /// written again) and appended to.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -70,5 +71,22 @@ class WaveRecorder {
 
 /// A duration for the progress line: 42s, 3m07s, 2h05m.
 std::string duration(double seconds);
+
+/// The run's progress on one terminal line (stderr), redrawn at most twice
+/// a second and at the last step; nothing when not enabled.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool enabled) : enabled_(enabled), start_(Clock::now()), last_(start_) {}
+  /// After a step: `done` of `total` steps of this invocation; the run at
+  /// time t, step `step` of `steps`.
+  void update(long done, long total, double t, long step, long steps);
+  /// End the line (before a message or at the end).
+  void end() const;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool enabled_;
+  Clock::time_point start_, last_;
+};
 
 }  // namespace reefsph

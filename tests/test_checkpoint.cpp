@@ -5,12 +5,14 @@
 // bitwise restart equivalence of particles and every file, serial and over
 // ranks, is in test_mpi_equivalence.)
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "tests/cli_support.hpp"
+#include "tests/h5_support.hpp"
 
 namespace {
 
@@ -115,4 +117,28 @@ TEST(Checkpoint, WriteFailureKeepsTheLastCheckpoint) {
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_EQ(slurp(cut / "diagnostics.csv"), slurp(full / "diagnostics.csv"));
   EXPECT_EQ(slurp(cut / "snapshots.xdmf"), slurp(full / "snapshots.xdmf"));
+}
+
+TEST(Checkpoint, SettlingCheckpointsBySimulatedTime) {
+  // 0.0008 s of settling (88 steps of dt = 9.125e-6 s) and a checkpoint
+  // every 0.0004 s: the settling writes them at its steps 44 and 88 (the
+  // half-step windows holding 0.0004 and 0.0008 s); the run proper, 0.0002 s
+  // long, only its end one. So the checkpoint before the end is the
+  // settling's last. A run that dies after it (the end's checkpoint lost)
+  // resumes in the settling phase and writes the uninterrupted run's rows.
+  const auto dir = temp_dir("settle-interval");
+  const std::string settled = kRun + " --set settle.time=0.0008 --set time.end=0.0002";
+  ASSERT_EQ(run(settled + " --out " + dir.string()).code, 0);
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.prev.h5"));
+  const hid_t f = H5Fopen((dir / "checkpoint.prev.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const auto meta = reefsph::testing::read<char>(f, "/meta", H5T_NATIVE_CHAR);
+  H5Fclose(f);
+  EXPECT_NE(std::string(meta.begin(), meta.end()).find("\"phase\":\"settle\""), std::string::npos);
+  const std::string diag = slurp(dir / "diagnostics.csv"), xdmf = slurp(dir / "snapshots.xdmf");
+  std::ofstream(dir / "checkpoint.h5", std::ios::trunc) << "lost with the machine";
+  const Result r = run("resume " + dir.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(slurp(dir / "diagnostics.csv"), diag);
+  EXPECT_EQ(slurp(dir / "snapshots.xdmf"), xdmf);
 }

@@ -53,8 +53,9 @@ const std::vector<Key<OutputParams>>& OutputParams::keys() {
                 kNonNegative, "s", "time between rows of `diagnostics.csv`; 0 = every step"),
       number<P>("checkpoint_interval", &P::checkpoint_interval, 0.0, kNonNegative, "s",
                 "simulated time between checkpoints (`checkpoint.h5`, the one before kept as `checkpoint.prev.h5`; "
-                "`reefsph resume` continues from it); 0: none by simulated time. A run always writes one at its end "
-                "and when stopped by a signal"),
+                "`reefsph resume` continues from it), in the settling phase too (on its own clock, from 0 to "
+                "`settle.time`); 0: none by simulated time. A run always writes one at its end and when stopped by a "
+                "signal"),
       number<P>("checkpoint_wall_interval", &P::checkpoint_wall_interval, 1800.0, kNonNegative, "s",
                 "wall-clock time between checkpoints; 0: none by the clock"),
   };
