@@ -126,7 +126,7 @@ std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_ov
   } table[] = {
       {"delta-plus", 2.5, 10.0, 0.0, "long flume, 10 wavelengths, c0 = 8 m/s (perf/waves.md)"},
       {"delta-plus", 2.5, 5.1, 0.0054, "long flume, 10 wavelengths, c0 = 12 m/s (perf/still-water.md)"},
-      {"delta-plus", 2.0, 5.1, 0.0167, "long flume, 10 wavelengths, c0 = 12 m/s (perf/waves.md)"},
+      {"delta-plus", 2.0, 5.1, 0.0154, "long flume, 10 wavelengths, c0 = 8 m/s (perf/still-water.md)"},
       {"delta-plus", 2.0, 8.0, 0.041, "CI flume, 1 wavelength (perf/waves.md)"},
       {"delta-plus", 2.0, 10.0, 0.026, "CI flume, 1 wavelength (perf/waves.md)"},
       {"delta-plus", 1.5, 5.0, 0.055, "CI flume, 1 wavelength (perf/waves.md)"},

@@ -150,7 +150,7 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
     EXPECT_EQ(ps, static_cast<double>(t["derived"]["particles"].value<long>().value()) *
                       static_cast<double>(t["estimate"]["steps"].value<long>().value()));
     EXPECT_NEAR(t["estimate"]["wall_seconds"].value<double>().value(), ps * 1.0e-6, 1e-9 * ps * 1.0e-6);
-    // Delta-plus at h = 2 dp loses 1.67% per wavelength at H/dp = 5.1
+    // Delta-plus at h = 2 dp loses 1.54% per wavelength at H/dp = 5.1
     // (measured): 2.4 wavelengths to W6 keep 96% of the height, no warning.
     EXPECT_GT(t["estimate"]["height_left_at_last_gauge"].value<double>().value(), 0.95);
     EXPECT_EQ(out.find("of its height before the last gauge"), std::string::npos) << out;

@@ -88,13 +88,14 @@ const std::vector<Key<ParticleParams>>& ParticleParams::keys() {
   using P = ParticleParams;
   static const std::vector<Key<P>> k{
       number<P>("dp", &P::dp, required, kPositive, "m", "lattice spacing of the initial particles"),
-      number<P>("h_over_dp", &P::h_over_dp,
-                Default<double, P>::from_scene("`2.5` (delta-plus), `1.25` (the paper's schemes)"),
-                Range::between(0.5, 3.0), "",
-                "smoothing length h = h_over_dp * dp; the kernel support is 2h (paper: 2h = 6.25 mm at dp = "
-                "2.5 mm). Delta-plus at 2.5 dp loses 0.5% of a wave's height per wavelength over ten "
-                "wavelengths at H/dp = 5 (0.7% with particles.mass = \"rho0\"; perf/still-water.md); at 2 dp "
-                "it lost 1.7% (with rho0 masses) and costs 1.35 to 1.5 times less (perf/waves.md)"),
+      number<P>(
+          "h_over_dp", &P::h_over_dp,
+          Default<double, P>::from_scene("`2.5` (delta-plus), `1.25` (the paper's schemes)"), Range::between(0.5, 3.0),
+          "",
+          "smoothing length h = h_over_dp * dp; the kernel support is 2h (paper: 2h = 6.25 mm at dp = "
+          "2.5 mm). Delta-plus at 2.5 dp loses 0.5% of a wave's height per wavelength over ten "
+          "wavelengths at H/dp = 5 (0.7% with particles.mass = \"rho0\"; perf/still-water.md); at 2 dp "
+          "it loses 1.5% with either mass (perf/still-water.md) and costs 1.35 to 1.5 times less (perf/waves.md)"),
       number<P>("min_wall_distance_over_dp", &P::min_wall_distance_over_dp, 0.5, Range::between(0.0, 5.0), "",
                 "lattice points closer than this many dp to a wall are not filled as they are"),
       flag<P>("fill_wall_gaps", &P::fill_wall_gaps, true,

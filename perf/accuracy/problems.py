@@ -230,7 +230,11 @@ PROBLEMS = {
                                                                      "particles.mass=initial-density",
                                                                      "scheme.shifting_surface_lambda=0.99"]),
                      ("delta-plus mass=initial-density", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
-                                                          "particles.dp=0.0077777", "particles.mass=initial-density"])],
+                                                          "particles.dp=0.0077777", "particles.mass=initial-density"]),
+                     # The reef tank's kernel, h = 2 dp (c0 = 8 as in the c0 sweep's 1.49%).
+                     ("delta-plus mass=initial-density c0=8 h=2.0dp",
+                      ["scheme.name=delta-plus", "particles.h_over_dp=2.0", "particles.dp=0.0077777", "fluid.c0=8",
+                       "particles.mass=initial-density"])],
             # The paper's scheme on the same flume: its own h = 1.25 dp and the
             # reef tank's former 1.5 dp at H/dp = 5.1 (the scene's c0 = 12),
             # and 1.5 dp at H/dp = 10 (c0 = 8 as "fine"; 1.1e10 particle-steps).
