@@ -76,3 +76,29 @@ TEST(Simulation, DampingZoneActsOnlyInsideIt) {
   EXPECT_EQ(ke_after({"damping.x_start=0.5", "damping.x_end=0.6", "damping.rate=50"}), free);
   EXPECT_LT(ke_after({"damping.x_start=-1.0", "damping.x_end=-0.5", "damping.rate=200"}), 0.25 * free);
 }
+
+TEST(Simulation, SchemesAllocateOnlyTheStepLocalColumnsTheyUse) {
+  // The 14 carried columns always; the density gradient and the shift (4)
+  // with particle regularisation (delta-plus); the corrected-gradient
+  // matrix (3) with the gradient correction. A column a scheme does not use
+  // holds no memory, and the memory estimate counts what is allocated.
+  auto columns = [](const std::vector<std::string>& sets, std::size_t& bytes) {
+    std::vector<std::string> all{"particles.dp=0.0146"};
+    all.insert(all.end(), sets.begin(), sets.end());
+    const Scene sc = builtin("dam-break", all);
+    SerialDomain dom;
+    Simulation sim(sc, dom, Threading::serial);
+    sim.step();  // a step with the wall images of delta-plus's ghosts
+    const auto& ps = sim.state().particles;
+    EXPECT_EQ(ps.grad_rho(0).size(), ps.columns_in_use() > 14 ? ps.size() : 0u);
+    EXPECT_EQ(ps.corr(0).size(), ps.columns_in_use() == 21 ? ps.size() : 0u);
+    bytes = sim.memory_bytes();
+    return ps.columns_in_use();
+  };
+  std::size_t improved = 0, delta_plus = 0, corrected = 0;
+  EXPECT_EQ(columns({"scheme.name=improved"}, improved), 14);
+  EXPECT_EQ(columns({"scheme.name=delta-plus"}, delta_plus), 18);
+  EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.gradient_correction=all"}, corrected), 21);
+  EXPECT_LT(improved, delta_plus);
+  EXPECT_LT(delta_plus, corrected);
+}

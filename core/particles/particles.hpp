@@ -8,8 +8,9 @@
 /// (permute()), so nothing else keeps its own copy of the particle order.
 /// The step-local columns after them ([kNumCarried, kNumColumns): the
 /// regularisation pass's results) are written and read within one step, after
-/// the step's sort: they are neither permuted nor sent with a particle, so
-/// the paper's schemes, which never use them, pay nothing for them.
+/// the step's sort: they are neither permuted nor sent with a particle, and
+/// a scheme allocates only those it uses (use_step_local()), so the paper's
+/// schemes, which use none, pay nothing for them.
 ///
 /// Owned and halo particles: indices [0, owned()) are the particles this
 /// process integrates; [owned(), size()) are read-only copies of neighbours'
@@ -49,16 +50,42 @@ class ParticleSet {
     kNumCarried = kGradRho  // columns [0, kNumCarried) are a particle's state
   };
 
+  /// Which step-local columns a scheme uses: the density gradient and the
+  /// shift (particle regularisation), the corrected-gradient matrix (the
+  /// gradient correction). The others are kept empty, so a scheme pays no
+  /// memory for them (their spans are then empty: a pass must not touch
+  /// them). Every column is in use until this is called.
+  void use_step_local(bool regularisation, bool correction) {
+    for (int c = kGradRho; c < kShift + D; ++c) in_use_[c] = regularisation;
+    for (int c = kCorr; c < kNumColumns; ++c) in_use_[c] = correction;
+    for (int c = kNumCarried; c < kNumColumns; ++c) {
+      if (in_use_[c]) {
+        cols_[c].reserve(id_.capacity());
+        cols_[c].resize(size(), 0.0);
+      } else {
+        std::vector<double>().swap(cols_[c]);
+      }
+    }
+  }
+  /// Columns of doubles allocated per particle slot.
+  int columns_in_use() const {
+    int n = 0;
+    for (bool u : in_use_) n += u ? 1 : 0;
+    return n;
+  }
+
   /// Reserve room for n particles (owned + halo); no allocation happens
   /// afterwards unless size() exceeds it.
   void reserve(std::size_t n) {
-    for (auto& c : cols_) c.reserve(n);
+    for (int c = 0; c < kNumColumns; ++c)
+      if (in_use_[c]) cols_[c].reserve(n);
     id_.reserve(n);
     scratch_.reserve(n);
     scratch_id_.reserve(n);
   }
   void resize(std::size_t n) {
-    for (auto& c : cols_) c.resize(n, 0.0);
+    for (int c = 0; c < kNumColumns; ++c)
+      if (in_use_[c]) cols_[c].resize(n, 0.0);
     id_.resize(n, 0);
     scratch_.resize(n);
     scratch_id_.resize(n);
@@ -137,6 +164,12 @@ class ParticleSet {
 
  private:
   std::array<std::vector<double>, kNumColumns> cols_;
+  std::array<bool, kNumColumns> in_use_ = make_all_in_use();
+  static constexpr std::array<bool, kNumColumns> make_all_in_use() {
+    std::array<bool, kNumColumns> a{};
+    for (bool& u : a) u = true;
+    return a;
+  }
   std::vector<std::uint64_t> id_;
   std::vector<double> scratch_;
   std::vector<std::uint64_t> scratch_id_;

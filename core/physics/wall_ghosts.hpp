@@ -78,7 +78,9 @@ class ImageSummer {
     L_.p[0] = f.p[a];
     L_.m[0] = f.m[a];
     for (double& z : L_.zero) z = 0.0;
-    for (int k = 0; k < 3; ++k) L_.corr[k][0] = f.L[k][a];
+    // The corrected-gradient matrix where the scheme has one (its columns are
+    // empty otherwise): the identity in its place.
+    for (int k = 0; k < 3; ++k) L_.corr[k][0] = f.L[k] ? f.L[k][a] : (k == 1 ? 0.0 : 1.0);
     s2_ = kernel.support() * kernel.support();
     inv_c2_ = 1.0 / (fl.c0 * fl.c0);
   }

@@ -25,6 +25,8 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
     state_ = std::move(*restored);
   else
     state_.particles = fill_water(scene_, walls_, &warnings_);
+  state_.particles.use_step_local(scene_.scheme.regularises(),
+                                  scene_.scheme.gradient_correction != GradientCorrection::none);
   if (state_.particles.size() == 0)
     throw InputError(scene_.source + ": water: the [[water]] regions hold no lattice point at dp = " +
                      toml_text(Value(scene_.particles.dp)) + " m");
@@ -274,8 +276,8 @@ std::size_t Simulation::global_particles() {
 }
 
 std::size_t Simulation::memory_bytes() const {
-  const std::size_t per_particle =
-      (ParticleSet<2>::kNumColumns + 1) * sizeof(double) + 2 * sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t);
+  const std::size_t per_particle = static_cast<std::size_t>(state_.particles.columns_in_use() + 1) * sizeof(double) +
+                                   2 * sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t);
   const std::size_t per_cell = CellList<2>::kStencil * sizeof(std::int32_t) + 4 * sizeof(std::uint32_t);
   return state_.particles.capacity() * per_particle + cells_.cells() * per_cell;
 }
