@@ -131,6 +131,7 @@ std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_ov
       {"delta-plus", 2.0, 10.0, 0.026, "CI flume, 1 wavelength (perf/waves.md)"},
       {"delta-plus", 1.5, 5.0, 0.055, "CI flume, 1 wavelength (perf/waves.md)"},
       {"delta-plus", 1.5, 8.0, 0.043, "CI flume, 1 wavelength (perf/README.md)"},
+      {"improved", 1.5, 10.0, 0.076, "long flume, 10 wavelengths, c0 = 8 m/s (perf/accuracy/README.md)"},
       {"improved", 1.5, 5.1, 0.101, "long flume, 10 wavelengths (perf/waves.md)"},
       {"improved", 1.25, 5.1, 0.103, "long flume, 10 wavelengths, c0 = 12 m/s (perf/still-water.md)"},
       {"improved", 1.5, 8.0, 0.132, "CI flume, 1 wavelength (perf/README.md)"},
