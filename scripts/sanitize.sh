@@ -1,8 +1,10 @@
 #!/bin/sh
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer: the
-# `debug` preset (GCC, -fsanitize=address,undefined, -O0) in build/debug.
+# `debug` preset (GCC, -fsanitize=address,undefined, -O1: ASan's usual
+# level; at -O0 the first physics tests passed their 900 s timeout, at -O1
+# Gauges.StillWaterReadsZero takes 206 s) in build/debug.
 # By default the unit, physics and MPI tests (`-LE slow`); with --all the
-# long physics runs too (hours at -O0). Any sanitizer report fails the test
+# long physics runs too (hours). Any sanitizer report fails the test
 # that produced it: UBSan is made to stop at its first report
 # (halt_on_error), ASan stops at its first error by itself. LeakSanitizer is
 # off: Open MPI's own start-up allocations are reported as leaks at exit.
