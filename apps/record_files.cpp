@@ -49,16 +49,14 @@ RecordFiles::RecordFiles(const fs::path& dir, const Domain& domain, const FileSi
       kept_[name] = kept_rows(dir / name, split_header(text).first, s->second);
 }
 
-void RecordFiles::write(const Domain& domain) const {
+void RecordFiles::write(const Domain& domain, FileSizes* sizes) const {
   for (const auto& [name, text] : domain.records()) {
     const auto [header, rows] = split_header(text);
     const auto k = kept_.find(name);
-    write_atomically(dir_ / name, header + (k == kept_.end() ? "" : k->second) + rows);
+    const std::string all = header + (k == kept_.end() ? "" : k->second) + rows;
+    write_atomically(dir_ / name, all);
+    if (sizes) (*sizes)[name] = all.size();
   }
-}
-
-void RecordFiles::sizes(const Domain& domain, FileSizes& out) const {
-  for (const auto& rec : domain.records()) out[rec.first] = fs::file_size(dir_ / rec.first);
 }
 
 }  // namespace reefsph

@@ -31,10 +31,9 @@ class RecordFiles {
   /// checkpoint's) counted. A file shorter than that, or whose header is not
   /// this version's, keeps no rows.
   RecordFiles(const std::filesystem::path& dir, const Domain& domain, const FileSizes* sizes);
-  /// Write each of domain.records(): the kept rows, then this invocation's.
-  void write(const Domain& domain) const;
-  /// The files' sizes as write() left them, for a checkpoint's record.
-  void sizes(const Domain& domain, FileSizes& out) const;
+  /// Write each of domain.records(): the kept rows, then this invocation's;
+  /// with `sizes`, each file's bytes as written (a checkpoint's record).
+  void write(const Domain& domain, FileSizes* sizes = nullptr) const;
 
  private:
   std::filesystem::path dir_;

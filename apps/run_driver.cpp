@@ -235,10 +235,7 @@ void RunDriver::checkpoint(const char* phase) {
   FileSizes sizes;
   if (diag_) sizes["diagnostics.csv"] = diag_->size();
   if (waves_) waves_->sizes(sizes);
-  if (records_) {
-    records_->write(domain_);
-    records_->sizes(domain_, sizes);
-  }
+  if (records_) records_->write(domain_, &sizes);
   m["files"] = sizes;
   m["wall_seconds"] = run_wall();
   m["settle_wall_seconds"] = settle_wall_before_ + (in_run_ ? 0.0 : seconds_since(started_));
