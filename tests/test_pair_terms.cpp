@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -251,6 +252,86 @@ TEST(PairTerms, NeighbourListReplayEqualsCellLoopBitwise) {
   }
 }
 
+TEST(PairTerms, NeighbourListHoldsHaloAndFarNeighbours) {
+  // A pair is stored as b - a in 16 bits, or, in a row with a neighbour
+  // farther than that, as the whole index. With a third of the cloud as
+  // halo, the replay must name the neighbours the cell loop finds, halo
+  // ones included, and sum them to the bit.
+  const WendlandC2<2> k{kH};
+  const TermList<2, Continuity<2>> terms{};
+  {
+    ParticleSet<2> ps = cloud(5);
+    ps.set_owned(ps.size() * 2 / 3);
+    CellList<2> cl = cells_for(ps);
+    NeighbourList<2> list;
+    list.prepare(ps.owned());
+    pair_loop_recording<2>(
+        cl, field_view(ps), k, terms, [](std::size_t, const Accumulator<2>&) {}, Threading::serial, list);
+    ASSERT_TRUE(list.valid());
+    std::vector<double> replay(ps.size(), 0.0);
+    list_pair_loop<2>(
+        list, ps.owned(), field_view(ps), k, terms,
+        [&](std::size_t a, const Accumulator<2>& acc) { replay[a] = acc.drho; }, Threading::serial);
+    EXPECT_EQ(replay, run(ps, &cl, k, terms, Threading::serial).drho);
+    std::size_t halo_pairs = 0;
+    for (std::size_t a = 0; a < ps.owned(); ++a)
+      for (int j = 0; j < list.count(a); ++j) halo_pairs += list.neighbour(a, j) >= ps.owned() ? 1 : 0;
+    // The halo is the top six of the cloud's 20 rows; within the support
+    // (2.5 dp) of it lie the two owned rows below, 30 particles each, the
+    // upper one with about eight halo neighbours and the lower about four.
+    EXPECT_GT(halo_pairs, 150u) << "the owned particles next to the halo must have halo neighbours";
+  }
+  // A square of 90,000 particles (120 x 120 cells) in Morton order: where
+  // the order jumps between blocks of more than 32,767 particles (across
+  // the middle row of cells, between the lower and the upper quadrants),
+  // neighbours lie farther apart in memory than 16 bits can say, and those
+  // rows hold whole indices. Sized for 2 pairs a particle, the first recording overflows;
+  // in the second, rows that widen part way (their first blocks narrow)
+  // must replay as the cell loop sums, to the bit, at 1 and 3 threads.
+  ParticleSet<2> ps = cloud(11, 300, 300);
+  CellList<2> cl;
+  cl.setup(Grid<2>::cover(Vec2(0.0, 0.0), Vec2(3.0, 3.0), 2 * kH), ps.size());
+  cl.build(ps);
+  const std::vector<double> want = run(ps, &cl, k, terms, Threading::serial).drho;
+  const int threads_before = max_threads();
+  for (int threads : {1, 3}) {
+    omp_set_num_threads(threads);
+    NeighbourList<2> list{2};
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      list.prepare(ps.owned());
+      pair_loop_recording<2>(
+          cl, field_view(ps), k, terms, [](std::size_t, const Accumulator<2>&) {}, Threading::openmp, list);
+    }
+    ASSERT_TRUE(list.valid()) << threads << " threads";
+    EXPECT_GT(list.wide_rows(), 0u) << "the Morton order's large jumps must give wide rows (18 here)";
+    EXPECT_LT(list.wide_rows(), ps.size() / 4) << "most rows must be narrow";
+    std::vector<double> replay(ps.size(), 0.0);
+    list_pair_loop<2>(
+        list, ps.owned(), field_view(ps), k, terms,
+        [&](std::size_t a, const Accumulator<2>& acc) { replay[a] = acc.drho; }, Threading::openmp);
+    EXPECT_EQ(replay, want) << threads << " threads";
+    // Equal sums alone would not catch a neighbour named wrongly outside
+    // the support (its terms are zero): every named neighbour must lie
+    // within it, and the rows must not repeat one.
+    const double s2 = k.support() * k.support();
+    std::size_t outside = 0, repeated = 0;
+    for (std::size_t a = 0; a < ps.owned(); ++a) {
+      std::vector<std::uint32_t> row(static_cast<std::size_t>(list.count(a) + NeighbourList<2>::kDecodeGroup));
+      list.neighbours(a, 0, list.count(a), row.data());
+      row.resize(static_cast<std::size_t>(list.count(a)));
+      for (const std::uint32_t b : row) {
+        const double dx = ps.x(0)[a] - ps.x(0)[b], dy = ps.x(1)[a] - ps.x(1)[b];
+        outside += dx * dx + dy * dy < s2 ? 0 : 1;
+      }
+      std::sort(row.begin(), row.end());
+      repeated += static_cast<std::size_t>(row.end() - std::unique(row.begin(), row.end()));
+    }
+    EXPECT_EQ(outside, 0u) << threads << " threads";
+    EXPECT_EQ(repeated, 0u) << threads << " threads";
+  }
+  omp_set_num_threads(threads_before);
+}
+
 TEST(PairTerms, NeighbourListRowsDoNotDependOnThreads) {
   // The pool's pages go to whichever thread asks first, so where a row lies
   // changes from run to run; what it holds must not: every particle's pairs,
@@ -283,7 +364,7 @@ TEST(PairTerms, NeighbourListRowsDoNotDependOnThreads) {
   for (std::size_t a = 0; a < ps.size(); ++a) {
     ASSERT_EQ(three.count(a), one.count(a)) << "particle " << a;
     for (int j = 0; j < one.count(a); ++j) {
-      ASSERT_EQ(three.index(a)[j], one.index(a)[j]) << "particle " << a << ", pair " << j;
+      ASSERT_EQ(three.neighbour(a, j), one.neighbour(a, j)) << "particle " << a << ", pair " << j;
     }
   }
 }

@@ -58,12 +58,13 @@ std::string num(double v) {
 }
 
 /// Bytes per particle at a run's peak: the particle columns, cells and
-/// buffers (380, the conventional scheme's measured peak), with the pairs
-/// and images on top. For the reef tank at 287,714 particles this gives
-/// 380, 697 and 960 bytes against the 381, 698 and 927 measured for
-/// conventional, improved (h = 1.5 dp) and delta-plus (h = 2 dp)
-/// (perf/speed.md). It bounds what a machine can run; `reefsph check`
-/// estimates a run's own peak more closely.
+/// buffers (380, the conventional scheme's peak before the step-local
+/// columns were left out where unused), with the pairs and images on top.
+/// For the reef tank at 287,714 particles this gives 405, 468 and 508
+/// bytes against the 318, 371 and 450 measured for conventional, improved
+/// (h = 1.5 dp) and delta-plus (h = 2 dp) (perf/speed.md): an upper bound
+/// of what a machine can run; `reefsph check` estimates a run's own peak
+/// more closely.
 double peak_bytes_per_particle(const Scene& sc) { return 380.0 + pair_and_image_bytes_per_particle(sc); }
 
 }  // namespace
@@ -72,8 +73,9 @@ double pairs_per_particle(double h_over_dp) { return 0.9 * std::numbers::pi * 4.
 
 double pair_and_image_bytes_per_particle(const Scene& sc) {
   double b = 0.0;
-  // The neighbour's index (4 bytes) per pair; a row's start and count.
-  if (sc.scheme.name != SchemeKind::conventional) b += 4.0 * pairs_per_particle(sc.particles.h_over_dp) + 12.0;
+  // A pair's 2 bytes (neighbour_list.hpp; the rare rows with a neighbour
+  // more than 32,767 indices away hold 4); a row's start, count and width.
+  if (sc.scheme.name != SchemeKind::conventional) b += 2.0 * pairs_per_particle(sc.particles.h_over_dp) + 13.0;
   if (sc.walls.model == WallModel::ghosts) b += 25.0;
   return b;
 }
