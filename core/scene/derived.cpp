@@ -95,8 +95,8 @@ void resolve_auto_dt_factor(Scene& sc) {
     case SchemeKind::delta_plus:
       sc.time.dt_factor = 0.2;
       sc.time.dt_factor_basis =
-          "delta-plus survives 0.875 in the dam break; a standing wave loses 0.95% per period at 0.2, 1.11% at 0.3: "
-          "0.2";
+          "delta-plus survives 0.875 in the dam break, waves 0.35 but not 0.4; a standing wave loses 0.95% per "
+          "period at 0.2, 1.11% at 0.3: 0.2";
       break;
   }
 }

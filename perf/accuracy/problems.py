@@ -202,6 +202,12 @@ PROBLEMS = {
                        "particles.mass=initial-density", "scheme.shifting_surface_lambda=0.99", "time.end=8.5"])],
             "dt": [(f"delta-plus dt_factor={f}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
                                                   f"time.dt_factor={f}", "time.end=4.25"]) for f in (0.1, 0.3, 0.4)],
+            # The same over ten periods at the "mass" sweep's settings (0.487%
+            # per period at eq. (11)'s factor 0.2): 1.5 and 2 times that step.
+            "dt-mass": [(f"delta-plus mass=initial-density c0=18.8 dt_factor={f} 10 periods",
+                         ["scheme.name=delta-plus", "particles.h_over_dp=2.5", "fluid.c0=18.8",
+                          f"time.dt_factor={f}", "particles.mass=initial-density", "time.end=8.5"])
+                        for f in (0.3, 0.35, 0.4)],
             # Delta-SPH's diffusion (delta h c0) at the scene's c0 = 12 m/s:
             # is it what the lower sound speed takes away?
             "diffusion": [(f"delta-plus delta={d}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
@@ -235,6 +241,12 @@ PROBLEMS = {
                      ("delta-plus mass=initial-density c0=8 h=2.0dp",
                       ["scheme.name=delta-plus", "particles.h_over_dp=2.0", "particles.dp=0.0077777", "fluid.c0=8",
                        "particles.mass=initial-density"])],
+            # The time step: delta-plus as the scene has it (h = 2.5 dp, c0 =
+            # 12, initial-density masses; 0.535% per wavelength at eq. (11)'s
+            # factor 0.2) at 1.5 and 2 times that step.
+            "dt": [(f"delta-plus dt_factor={f}", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
+                                                  "particles.dp=0.0077777", f"time.dt_factor={f}"])
+                   for f in (0.3, 0.4)],
             # The paper's scheme on the same flume: its own h = 1.25 dp and the
             # reef tank's former 1.5 dp at H/dp = 5.1 (the scene's c0 = 12),
             # and 1.5 dp at H/dp = 10 (c0 = 8 as "fine"; 1.1e10 particle-steps).
