@@ -2,7 +2,10 @@
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer: the
 # `debug` preset (GCC, -fsanitize=address,undefined, -O1: ASan's usual
 # level; at -O0 the first physics tests passed their 900 s timeout, at -O1
-# Gauges.StillWaterReadsZero takes 206 s) in build/debug.
+# Gauges.StillWaterReadsZero takes 206 to 278 s against 13 s in the release
+# build) in build/debug. The preset scales every test's time limit by 10
+# (REEFSPH_TEST_TIMEOUT_SCALE): at the release limits the longer physics
+# tests stop on time, not on a fault.
 # By default the unit, physics and MPI tests (`-LE slow`); with --all the
 # long physics runs too (hours). Any sanitizer report fails the test
 # that produced it: UBSan is made to stop at its first report

@@ -9,6 +9,13 @@ target_compile_definitions(reefsph_testing INTERFACE
   REEFSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   REEFSPH_BINARY="$<TARGET_FILE:reefsph>")
 
+# Every test's time limit is its release-build limit times this: the
+# sanitizer build (the debug preset) runs the physics 10 to 20 times slower.
+set(REEFSPH_TEST_TIMEOUT_SCALE 1 CACHE STRING "Factor on every test's time limit")
+foreach(limit 60 120 300 900)
+  math(EXPR timeout_${limit} "${limit} * ${REEFSPH_TEST_TIMEOUT_SCALE}")
+endforeach()
+
 # reefsph_test(NAME LABEL): one GoogleTest program, its tests registered with
 # CTest under LABEL (`ctest -L` takes a regular expression):
 #   unit          seconds each (`ctest -L unit`: well under a minute)
@@ -36,7 +43,7 @@ function(reefsph_test name label)
   if(label STREQUAL "physics-slow")
     list(APPEND env COST 200)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${label} PROCESSORS 1 ${env})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout_900} LABELS ${label} PROCESSORS 1 ${env})
 endfunction()
 
 reefsph_test(test_kernels unit)
@@ -78,13 +85,13 @@ foreach(scheme improved conventional delta-plus)
            COMMAND reefsph run "${CMAKE_CURRENT_SOURCE_DIR}/scenes/flat-flume.toml"
                    --set scheme.name=${scheme} ${FLUME_SETS_${scheme}} --threads 1 --out "${FLUME_RUNS}/${scheme}" --quiet
                    --force)
-  set_tests_properties(flat_flume_${scheme} PROPERTIES FIXTURES_SETUP flat_flume TIMEOUT 900 LABELS physics-slow
+  set_tests_properties(flat_flume_${scheme} PROPERTIES FIXTURES_SETUP flat_flume TIMEOUT ${timeout_900} LABELS physics-slow
                                                      PROCESSORS 1 COST 250)
 endforeach()
 add_executable(test_flat_flume test_flat_flume.cpp)
 target_link_libraries(test_flat_flume PRIVATE reefsph_testing nlohmann_json::nlohmann_json)
 target_compile_definitions(test_flat_flume PRIVATE REEFSPH_FLUME_RUNS="${FLUME_RUNS}")
-gtest_discover_tests(test_flat_flume DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED flat_flume
+gtest_discover_tests(test_flat_flume DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout_60} FIXTURES_REQUIRED flat_flume
                      LABELS physics-slow)
 
 # The standing wave's free decay with the wave scheme, six periods at
@@ -95,12 +102,12 @@ add_test(NAME standing_wave_delta-plus
          COMMAND reefsph run "${PROJECT_SOURCE_DIR}/perf/scenes/standing-wave.toml" --set scheme.name=delta-plus
                  --set particles.h_over_dp=2.0 --set time.end=5.1 --threads 1 --out "${STANDING_WAVE_RUNS}/delta-plus"
                  --quiet --force)
-set_tests_properties(standing_wave_delta-plus PROPERTIES FIXTURES_SETUP standing_wave TIMEOUT 900
+set_tests_properties(standing_wave_delta-plus PROPERTIES FIXTURES_SETUP standing_wave TIMEOUT ${timeout_900}
                                                          LABELS physics-slow PROCESSORS 1 COST 200)
 add_executable(test_standing_wave test_standing_wave.cpp)
 target_link_libraries(test_standing_wave PRIVATE reefsph_testing)
 target_compile_definitions(test_standing_wave PRIVATE REEFSPH_STANDING_WAVE_RUNS="${STANDING_WAVE_RUNS}")
-gtest_discover_tests(test_standing_wave DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED standing_wave
+gtest_discover_tests(test_standing_wave DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout_60} FIXTURES_REQUIRED standing_wave
                      LABELS physics-slow)
 
 # The accuracy chart's driver on its small dam-break sweep (two runs at
@@ -111,7 +118,7 @@ add_test(NAME accuracy_driver
          COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/perf/accuracy/accuracy.py" run dam-break --sweep small
                  --fresh --check --bin $<TARGET_FILE:reefsph> --work "${CMAKE_CURRENT_BINARY_DIR}/accuracy/runs"
                  --csv "${CMAKE_CURRENT_BINARY_DIR}/accuracy/dam-break.csv")
-set_tests_properties(accuracy_driver PROPERTIES TIMEOUT 300 PROCESSORS 1 LABELS physics)
+set_tests_properties(accuracy_driver PROPERTIES TIMEOUT ${timeout_300} PROCESSORS 1 LABELS physics)
 
 # MPI equivalence: the dam break (with the paper's improved scheme and with
 # delta-plus: shifting, Antuono's diffusion and its halo refresh) and a short
@@ -144,7 +151,7 @@ foreach(scene dam-break reef-tank dam-break-delta-plus)
   add_test(NAME mpi_${scene}_serial
            COMMAND reefsph run ${builtin} ${MPI_SETS_${scene}} --threads 1 --out "${MPI_RUNS}/${scene}/serial" --quiet
                    --force)
-  set_tests_properties(mpi_${scene}_serial PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 LABELS mpi PROCESSORS 1)
+  set_tests_properties(mpi_${scene}_serial PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT ${timeout_300} LABELS mpi PROCESSORS 1)
   foreach(ranks 1 2 3 4)
     foreach(threads 1 2)
       set(name mpi_${scene}_np${ranks}_t${threads})
@@ -153,7 +160,7 @@ foreach(scene dam-break reef-tank dam-break-delta-plus)
                COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe
                        $<TARGET_FILE:reefsph> run ${builtin} ${MPI_SETS_${scene}} --threads ${threads}
                        --out "${MPI_RUNS}/${scene}/np${ranks}_t${threads}" --quiet --force)
-      set_tests_properties(${name} PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}" TIMEOUT 300
+      set_tests_properties(${name} PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}" TIMEOUT ${timeout_300}
                                               PROCESSORS ${processors} LABELS mpi)
     endforeach()
   endforeach()
@@ -185,10 +192,10 @@ add_test(NAME restart_extend
                  "$<TARGET_FILE:reefsph> resume '${RESTART_DIR}/restart_extend' --set time.end=0.06 --threads 1 --quiet"
                  ${RESTART_RUN} --set time.end=0.03 --threads 1 --out "${RESTART_DIR}/restart_extend")
 set_tests_properties(restart_settle restart_np2_np3 PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}"
-                                                               TIMEOUT 300 PROCESSORS 3 LABELS mpi)
-set_tests_properties(restart_sigterm PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 PROCESSORS 2 LABELS mpi
+                                                               TIMEOUT ${timeout_300} PROCESSORS 3 LABELS mpi)
+set_tests_properties(restart_sigterm PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT ${timeout_300} PROCESSORS 2 LABELS mpi
                                                 ENVIRONMENT OMP_WAIT_POLICY=passive)
-set_tests_properties(restart_extend PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT 300 PROCESSORS 1 LABELS mpi)
+set_tests_properties(restart_extend PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT ${timeout_300} PROCESSORS 1 LABELS mpi)
 # A rank made to fail (REEFSPH_INJECT_FAULT=error:STEP:RANK) brings every
 # rank down with its message within seconds (MPI_Abort), never a hang: the
 # test fails on a timeout (124), a clean exit or a message without the rank.
@@ -196,10 +203,10 @@ add_test(NAME mpi_rank_failure
          COMMAND sh -c "timeout 60 \"$0\" \"$@\" > \"${MPI_RUNS}/rank_failure.log\" 2>&1; rc=$?; cat \"${MPI_RUNS}/rank_failure.log\"; [ $rc -ne 0 ] && [ $rc -ne 124 ] && grep -q 'error on rank 1: injected fault' \"${MPI_RUNS}/rank_failure.log\""
                  ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:reefsph> run dam-break
                  --quiet --threads 1 --set time.end=0.01 --force --out "${MPI_RUNS}/rank_failure")
-set_tests_properties(mpi_rank_failure PROPERTIES ENVIRONMENT "${MPI_ENV};REEFSPH_INJECT_FAULT=error:20:1" TIMEOUT 120
+set_tests_properties(mpi_rank_failure PROPERTIES ENVIRONMENT "${MPI_ENV};REEFSPH_INJECT_FAULT=error:20:1" TIMEOUT ${timeout_120}
                                                  PROCESSORS 2 LABELS mpi)
 add_executable(test_mpi_equivalence test_mpi_equivalence.cpp)
 target_link_libraries(test_mpi_equivalence PRIVATE reefsph_testing reefsph::parallel nlohmann_json::nlohmann_json)
 target_compile_definitions(test_mpi_equivalence PRIVATE REEFSPH_MPI_RUNS="${MPI_RUNS}")
-gtest_discover_tests(test_mpi_equivalence DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED mpi_runs
+gtest_discover_tests(test_mpi_equivalence DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout_120} FIXTURES_REQUIRED mpi_runs
                      LABELS mpi)
