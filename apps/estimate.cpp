@@ -114,44 +114,60 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
 
 std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_over_dp, double wave_height_over_dp) {
   // Flat-bed flumes with the CI flume's wave (K depth = 1.0, H/L = 0.046):
-  // over ten wavelengths where a long flume was run, over one otherwise.
-  // The sound speed is not a key: the loss does not follow it (the long
-  // flume at h = 2 dp lost 1.49% per wavelength at c0 = 8 m/s and 1.67% at
-  // 12), so each row names the c0 it was measured at. At H/dp = 10 the fit
-  // over ten wavelengths gave -0.06%, no loss it can tell: 0.
+  // the long flume over ten wavelengths, the CI flume over one. The sound
+  // speed is not a key: the loss does not follow it (the long flume at
+  // h = 2 dp lost 1.49% per wavelength at c0 = 8 m/s and 1.67% at 12), so
+  // each row names the c0 it was measured at. At H/dp = 10 the fit over ten
+  // wavelengths gave -0.06%, no loss it can tell: 0.
   static const struct {
     const char* scheme;
     double h_over_dp, H_over_dp, loss;
+    bool long_flume;
     const char* source;
   } table[] = {
-      {"delta-plus", 2.5, 10.0, 0.0, "long flume, 10 wavelengths, c0 = 8 m/s (perf/waves.md)"},
-      {"delta-plus", 2.5, 5.1, 0.0054, "long flume, 10 wavelengths, c0 = 12 m/s (perf/still-water.md)"},
-      {"delta-plus", 2.0, 5.1, 0.0154, "long flume, 10 wavelengths, c0 = 8 m/s (perf/still-water.md)"},
-      {"delta-plus", 2.0, 8.0, 0.041, "CI flume, 1 wavelength (perf/waves.md)"},
-      {"delta-plus", 2.0, 10.0, 0.026, "CI flume, 1 wavelength (perf/waves.md)"},
-      {"delta-plus", 1.5, 5.0, 0.055, "CI flume, 1 wavelength (perf/waves.md)"},
-      {"delta-plus", 1.5, 8.0, 0.043, "CI flume, 1 wavelength (perf/README.md)"},
-      {"improved", 1.5, 10.0, 0.076, "long flume, 10 wavelengths, c0 = 8 m/s (perf/accuracy/README.md)"},
-      {"improved", 1.5, 5.1, 0.101, "long flume, 10 wavelengths (perf/waves.md)"},
-      {"improved", 1.25, 5.1, 0.103, "long flume, 10 wavelengths, c0 = 12 m/s (perf/still-water.md)"},
-      {"improved", 1.5, 8.0, 0.132, "CI flume, 1 wavelength (perf/README.md)"},
-      {"improved", 1.25, 8.0, 0.21, "CI flume, 1 wavelength (perf/README.md)"},
-      {"conventional", 1.5, 8.0, 0.218, "CI flume, 1 wavelength (perf/README.md)"},
-      {"conventional", 1.25, 8.0, 0.12, "CI flume, 1 wavelength (perf/README.md)"},
+      {"delta-plus", 2.5, 10.0, 0.0, true, "long flume, 10 wavelengths, c0 = 8 m/s (perf/waves.md)"},
+      {"delta-plus", 2.5, 5.1, 0.0054, true, "long flume, 10 wavelengths, c0 = 12 m/s (perf/still-water.md)"},
+      {"delta-plus", 2.0, 5.1, 0.0154, true, "long flume, 10 wavelengths, c0 = 8 m/s (perf/still-water.md)"},
+      {"delta-plus", 2.0, 8.0, 0.041, false, "CI flume, 1 wavelength (perf/waves.md)"},
+      {"delta-plus", 2.0, 10.0, 0.026, false, "CI flume, 1 wavelength (perf/waves.md)"},
+      {"delta-plus", 1.5, 5.0, 0.055, false, "CI flume, 1 wavelength (perf/waves.md)"},
+      {"delta-plus", 1.5, 8.0, 0.043, false, "CI flume, 1 wavelength (perf/README.md)"},
+      {"improved", 1.5, 10.0, 0.076, true, "long flume, 10 wavelengths, c0 = 8 m/s (perf/accuracy/README.md)"},
+      {"improved", 1.5, 5.1, 0.101, true, "long flume, 10 wavelengths (perf/waves.md)"},
+      {"improved", 1.25, 5.1, 0.103, true, "long flume, 10 wavelengths, c0 = 12 m/s (perf/still-water.md)"},
+      {"improved", 1.5, 8.0, 0.132, false, "CI flume, 1 wavelength (perf/README.md)"},
+      {"improved", 1.25, 8.0, 0.21, false, "CI flume, 1 wavelength (perf/README.md)"},
+      {"conventional", 1.5, 8.0, 0.218, false, "CI flume, 1 wavelength (perf/README.md)"},
+      {"conventional", 1.25, 8.0, 0.12, false, "CI flume, 1 wavelength (perf/README.md)"},
   };
-  std::optional<MeasuredLoss> best;
-  double best_d = 0.0;
-  for (const auto& e : table) {
-    if (scheme != e.scheme || std::abs(e.h_over_dp - h_over_dp) > 0.05) continue;
-    const double d = std::abs(std::log(e.H_over_dp / wave_height_over_dp));
-    if (!best || d < best_d) {
-      best = MeasuredLoss{e.loss, e.H_over_dp, e.source};
-      best_d = d;
+  // In order of trust: (1) the long flume nearest in H/dp, within a factor
+  // of two; (2) the finest long flume coarser than the scene, as an upper
+  // bound: the loss falls with resolution (both schemes, perf/accuracy);
+  // (3) the CI flume nearest within a factor of two. Its one wavelength
+  // holds the paddle's near field, so it reads high: 2.6% and 4.1% at
+  // H/dp = 10 and 8 where the long flume loses 1.54% at 5.1 (h = 2 dp).
+  const double two = std::log(2.0);
+  auto nearest = [&](bool long_flume) {
+    std::optional<MeasuredLoss> best;
+    double best_d = 0.0;
+    for (const auto& e : table) {
+      if (scheme != e.scheme || std::abs(e.h_over_dp - h_over_dp) > 0.05 || e.long_flume != long_flume) continue;
+      const double d = std::abs(std::log(e.H_over_dp / wave_height_over_dp));
+      if (d <= two && (!best || d < best_d)) {
+        best = MeasuredLoss{e.loss, e.H_over_dp, e.source, false};
+        best_d = d;
+      }
     }
-  }
-  // Nothing within a factor of two of the resolution is not a prediction.
-  if (best && best_d > std::log(2.0)) return std::nullopt;
-  return best;
+    return best;
+  };
+  if (auto m = nearest(true)) return m;
+  std::optional<MeasuredLoss> bound;
+  for (const auto& e : table)
+    if (scheme == e.scheme && std::abs(e.h_over_dp - h_over_dp) <= 0.05 && e.long_flume &&
+        e.H_over_dp < wave_height_over_dp && (!bound || e.H_over_dp > bound->wave_height_over_dp))
+      bound = MeasuredLoss{e.loss, e.H_over_dp, e.source, true};
+  if (bound) return bound;
+  return nearest(false);
 }
 
 Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::json>& calibration) {
@@ -213,13 +229,15 @@ Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::js
         add("measured_loss_per_wavelength", m->loss_per_wavelength);
         add("measured_at_wave_height_over_dp", m->wave_height_over_dp);
         add("measured_in", std::string(m->source));
+        add("measured_loss_is_upper_bound", m->upper_bound);
         add("height_left_at_last_gauge", left);
         if (left < 0.95) {
           std::ostringstream w;
-          w << "the wave is predicted to lose " << std::lround(100.0 * (1.0 - left)) << "% of its height before the "
+          w << "the wave is predicted to lose " << (m->upper_bound ? "up to " : "") << std::lround(100.0 * (1.0 - left))
+            << "% of its height before the "
             << "last gauge (" << travel << " wavelengths at " << 100.0 * m->loss_per_wavelength << "% per "
             << "wavelength, measured with " << scheme << " at h = " << s.particles.h_over_dp
-            << " dp, H/dp = " << m->wave_height_over_dp << ")";
+            << " dp, H/dp = " << m->wave_height_over_dp << (m->upper_bound ? ", coarser than this scene" : "") << ")";
           e.warnings.push_back(w.str());
         }
       } else {

@@ -39,11 +39,13 @@ struct Estimate {
 Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::json>& calibration);
 
 /// Height loss per wavelength measured for a scheme and kernel near a
-/// resolution (perf/waves.md), or nullopt where nothing was measured.
+/// resolution (perf/waves.md), or at a coarser one as an upper bound, or
+/// nullopt where nothing was measured.
 struct MeasuredLoss {
   double loss_per_wavelength;  // fraction
   double wave_height_over_dp;  // of the measurement
   const char* source;          // which run
+  bool upper_bound;            // measured coarser than asked: the loss is at most this
 };
 std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_over_dp, double wave_height_over_dp);
 

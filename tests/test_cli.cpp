@@ -154,6 +154,17 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
     // (measured): 2.4 wavelengths to W6 keep 96% of the height, no warning.
     EXPECT_GT(t["estimate"]["height_left_at_last_gauge"].value<double>().value(), 0.95);
     EXPECT_EQ(out.find("of its height before the last gauge"), std::string::npos) << out;
+    EXPECT_EQ(t["estimate"]["measured_loss_is_upper_bound"].value<bool>(), false);
+  }
+  {
+    // At dp = 5 mm (H/dp = 12) no ten-wavelength flume lies within a factor
+    // of two; the one-wavelength CI flume at H/dp = 10 reads 2.6%, high with
+    // the paddle's near field. The coarser long flume (1.54% at 5.1) bounds
+    // the loss from above: still no warning.
+    auto [t, out] = estimate("--set particles.dp=0.005");
+    EXPECT_EQ(t["estimate"]["measured_at_wave_height_over_dp"].value<double>(), 5.1);
+    EXPECT_EQ(t["estimate"]["measured_loss_is_upper_bound"].value<bool>(), true);
+    EXPECT_EQ(out.find("of its height before the last gauge"), std::string::npos) << out;
   }
   {
     auto [t, out] = estimate("--set particles.h_over_dp=1.75");
