@@ -170,8 +170,6 @@ class NeighbourList {
   int count(std::size_t a) const { return count_[a]; }
   /// Rows of the last recording that hold whole indices.
   std::size_t wide_rows() const { return wide_rows_; }
-  /// Bytes the pool holds.
-  std::size_t bytes() const { return capacity() * sizeof(Slot); }
   /// The neighbours of particle a from its k-th pair on, m of them, into
   /// b (m <= count(a) - k), and up to kDecodeGroup - 1 values past them (b
   /// has room for m rounded up to a whole group): whole groups decode with
