@@ -147,11 +147,14 @@ std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_ov
   // holds the paddle's near field, so it reads high: 2.6% and 4.1% at
   // H/dp = 10 and 8 where the long flume loses 1.54% at 5.1 (h = 2 dp).
   const double two = std::log(2.0);
+  auto of = [&](const auto& e, bool long_flume) {
+    return scheme == e.scheme && std::abs(e.h_over_dp - h_over_dp) <= 0.05 && e.long_flume == long_flume;
+  };
   auto nearest = [&](bool long_flume) {
     std::optional<MeasuredLoss> best;
     double best_d = 0.0;
     for (const auto& e : table) {
-      if (scheme != e.scheme || std::abs(e.h_over_dp - h_over_dp) > 0.05 || e.long_flume != long_flume) continue;
+      if (!of(e, long_flume)) continue;
       const double d = std::abs(std::log(e.H_over_dp / wave_height_over_dp));
       if (d <= two && (!best || d < best_d)) {
         best = MeasuredLoss{e.loss, e.H_over_dp, e.source, false};
@@ -163,8 +166,7 @@ std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_ov
   if (auto m = nearest(true)) return m;
   std::optional<MeasuredLoss> bound;
   for (const auto& e : table)
-    if (scheme == e.scheme && std::abs(e.h_over_dp - h_over_dp) <= 0.05 && e.long_flume &&
-        e.H_over_dp < wave_height_over_dp && (!bound || e.H_over_dp > bound->wave_height_over_dp))
+    if (of(e, true) && e.H_over_dp < wave_height_over_dp && (!bound || e.H_over_dp > bound->wave_height_over_dp))
       bound = MeasuredLoss{e.loss, e.H_over_dp, e.source, true};
   if (bound) return bound;
   return nearest(false);
