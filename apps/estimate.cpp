@@ -183,13 +183,14 @@ Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::js
   add("particle_steps", particle_steps);
   // Peak resident memory: the process (13 MB), the particle columns and
   // cells (Simulation::memory_bytes), the recorded pairs and wall images
-  // (pair_and_image_bytes_per_particle), and 50 bytes per particle of output
-  // and scratch buffers (what is left of
-  // the peak after the rest, in the three runs measured). Measured with
-  // /usr/bin/time at 287,714 particles (perf/speed.md): improved 198.4 MB
-  // (this model 198.7), delta-plus 268.9 (271.4), conventional 109.5 (107.4).
+  // (pair_and_image_bytes_per_particle), and 60 bytes per particle of
+  // output and scratch buffers (what is left of the peak after the rest:
+  // 53 to 71 in the four runs measured). Measured with /usr/bin/time at
+  // 287,714 particles (perf/speed.md, 2026-12-21): delta-plus at h = 2 dp
+  // 116.0 MB (this model 118.0), at 2.5 dp 132.2 (131.1); improved at
+  // 1.5 dp 93.2 (94.1); conventional at 1.5 dp 84.5 (81.5).
   const double bytes =
-      13e6 + static_cast<double>(sim.memory_bytes()) + n * (50.0 + pair_and_image_bytes_per_particle(s));
+      13e6 + static_cast<double>(sim.memory_bytes()) + n * (60.0 + pair_and_image_bytes_per_particle(s));
   add("memory_bytes", static_cast<long>(bytes));
   add("threads", static_cast<long>(threads));
   const std::string scheme = name_of(s.scheme.name);

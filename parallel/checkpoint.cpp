@@ -17,9 +17,12 @@ using h5::check;
 using h5::hold;
 using PS = ParticleSet<2>;
 
-constexpr const char* kFormat = "reefsph checkpoint 1";
-constexpr const char* kColumns[] = {"x",       "y",   "vx", "vy", "ax",   "ay",       "vx_half",
-                                    "vy_half", "rho", "p",  "m",  "drho", "rho_half", "work"};
+// Format 2 holds the carried columns the scheme uses; format 1 held the
+// rates and the scratch column too, and the half-step columns of every
+// scheme (a reader of either skips what it does not need).
+constexpr const char* kFormat = "reefsph checkpoint 2";
+constexpr const char* kFormat1 = "reefsph checkpoint 1";
+constexpr const char* kColumns[] = {"x", "y", "vx", "vy", "rho", "p", "m", "vx_half", "vy_half", "rho_half"};
 static_assert(std::size(kColumns) == PS::kNumCarried, "a name for every carried column");
 
 void write_scalar(hid_t where, const char* name, hid_t type, const void* value, std::size_t n = 1) {
@@ -51,13 +54,19 @@ Checkpoint read_one(const std::filesystem::path& path) {
   ck.file = path;
   const std::string p = path.string();
   const H5Handle file = hold(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + p);
-  if (h5::read_string_attribute(file.get(), "format") != kFormat) throw std::runtime_error("not a reefsph checkpoint");
+  const std::string format = h5::read_string_attribute(file.get(), "format");
+  if (format != kFormat && format != kFormat1) throw std::runtime_error("not a reefsph checkpoint");
   const auto id = read_all<std::uint64_t>(file.get(), "/particles/id", H5T_NATIVE_UINT64);
   PS& ps = ck.state.particles;
+  ColumnUse use;  // the half-step columns as the file has them; the step-local ones none
+  use.half_step = H5Lexists(file.get(), "/particles/vx_half", H5P_DEFAULT) > 0;
+  use.scratch = use.regularisation = use.correction = false;
+  ps.use_columns(use);
   ps.resize(id.size());
   ps.set_owned(id.size());
   std::copy(id.begin(), id.end(), ps.id().begin());
   for (int c = 0; c < PS::kNumCarried; ++c) {
+    if (!ps.in_use(c)) continue;
     const auto col = read_all<double>(file.get(), std::string("/particles/") + kColumns[c], H5T_NATIVE_DOUBLE);
     if (col.size() != id.size()) throw std::runtime_error(std::string("/particles/") + kColumns[c] + ": wrong length");
     std::copy(col.begin(), col.end(), ps.col(c).begin());
@@ -124,7 +133,8 @@ void CheckpointWriter::write(const SimState& s, const std::string& local_meta, c
       const H5Handle g = hold(H5Gcreate2(file.get(), "/particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                               "creating /particles");
       for (int c = 0; c < PS::kNumCarried; ++c)
-        h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_DOUBLE, ps.data(c), n, 1, rows, transfer_.get());
+        if (ps.in_use(c))
+          h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_DOUBLE, ps.data(c), n, 1, rows, transfer_.get());
       h5::write_rows(g.get(), "id", H5T_NATIVE_UINT64, ps.id().data(), n, 1, rows, transfer_.get());
     }
     {

@@ -1,9 +1,11 @@
 /// \file checkpoint.hpp
 /// checkpoint.h5: everything a run needs to continue exactly where it was.
 ///
-/// - /particles/<column>: every carried column of every particle
-///   (ParticleSet::kNumCarried of them: x, y, vx, vy, ...), rows in
-///   storage order, rank by rank; /particles/id the global ids.
+/// - /particles/<column>: every carried column the scheme uses, of every
+///   particle (x, y, vx, vy, rho, p, m, and the leap-frog's vx_half,
+///   vy_half, rho_half), rows in storage order, rank by rank; /particles/id
+///   the global ids. The rates are not kept: a step derives them before it
+///   reads them.
 /// - /state: attributes time (s), step, paddle (x, v, eta_d, eta_0) and
 ///   eta0_zero; dataset gauge_zero.
 /// - /gauges/times and /gauges/elevation (samples x gauges): the gauge

@@ -44,14 +44,14 @@ void HaloPlan::scatter(ParticleSet<2>& ps, std::span<const int> fields, int side
 }
 
 void HaloPlan::gather_packed(const ParticleSet<2>& ps, int side, std::vector<double>& buf) const {
-  constexpr std::size_t w = ParticleSet<2>::kPacked;
+  const auto w = static_cast<std::size_t>(ps.packed_width());
   const auto& ex = export_[side];
   buf.resize(ex.size() * w);
   for (std::size_t k = 0; k < ex.size(); ++k) ps.pack(ex[k], buf.data() + k * w);
 }
 
 void HaloPlan::scatter_packed(ParticleSet<2>& ps, int side, std::span<const double> buf) const {
-  constexpr std::size_t w = ParticleSet<2>::kPacked;
+  const auto w = static_cast<std::size_t>(ps.packed_width());
   for (int q = 0; q < import_n_[side]; ++q) ps.unpack(slot(side, q), buf.data() + static_cast<std::size_t>(q) * w);
 }
 

@@ -46,7 +46,7 @@ class HaloPlan {
   /// The inverse on the receiving side: column fields[f] of import q of side
   /// s = buf[q nf + f].
   void scatter(ParticleSet<2>& ps, std::span<const int> fields, int side, std::span<const double> buf) const;
-  /// Whole particles (ParticleSet::pack, kPacked doubles each).
+  /// Whole particles (ParticleSet::pack, packed_width() doubles each).
   void gather_packed(const ParticleSet<2>& ps, int side, std::vector<double>& buf) const;
   void scatter_packed(ParticleSet<2>& ps, int side, std::span<const double> buf) const;
 

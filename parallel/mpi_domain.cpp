@@ -11,7 +11,6 @@
 namespace reefsph {
 
 namespace {
-constexpr int kW = ParticleSet<2>::kPacked;
 constexpr int kTagCount = 11, kTagHalo = 12, kTagField = 13, kTagMigrate = 14;
 
 void check(int err, const char* what) {
@@ -40,14 +39,22 @@ MpiDomain::MpiDomain(MPI_Comm comm, const ParallelParams& params) : comm_(comm),
   send_count_.assign(static_cast<std::size_t>(size_), 0);
   recv_count_ = send_displ_ = recv_displ_ = fill_ = send_count_;
   work_all_.assign(static_cast<std::size_t>(size_), 0.0);
-  check(MPI_Type_contiguous(kW, MPI_DOUBLE, &particle_), "MPI_Type_contiguous");
-  check(MPI_Type_commit(&particle_), "MPI_Type_commit");
 }
 
 MpiDomain::~MpiDomain() {
   int finalized = 0;
   MPI_Finalized(&finalized);
-  if (!finalized) MPI_Type_free(&particle_);
+  if (!finalized && particle_ != MPI_DATATYPE_NULL) MPI_Type_free(&particle_);
+}
+
+MPI_Datatype MpiDomain::particle_type(int width) {
+  if (width != particle_width_) {
+    if (particle_ != MPI_DATATYPE_NULL) MPI_Type_free(&particle_);
+    check(MPI_Type_contiguous(width, MPI_DOUBLE, &particle_), "MPI_Type_contiguous");
+    check(MPI_Type_commit(&particle_), "MPI_Type_commit");
+    particle_width_ = width;
+  }
+  return particle_;
 }
 
 void MpiDomain::set_slabs(std::vector<int> starts) {
@@ -119,6 +126,8 @@ void MpiDomain::exchange(ParticleSet<2>& ps) {
 }
 
 void MpiDomain::migrate(ParticleSet<2>& ps) {
+  const int width = ps.packed_width();
+  const MPI_Datatype particle = particle_type(width);
   const std::size_t n = ps.owned();
   ps.resize(n);  // the halo is rebuilt below
   std::fill(send_count_.begin(), send_count_.end(), 0);
@@ -136,7 +145,7 @@ void MpiDomain::migrate(ParticleSet<2>& ps) {
     if (k < rank_) migrated_down_ += send_count_[static_cast<std::size_t>(k)];
     if (k > rank_) migrated_up_ += send_count_[static_cast<std::size_t>(k)];
   }
-  send_buf_.resize(static_cast<std::size_t>(total_send) * kW);
+  send_buf_.resize(static_cast<std::size_t>(total_send) * width);
   fill_ = send_displ_;
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -145,7 +154,7 @@ void MpiDomain::migrate(ParticleSet<2>& ps) {
       if (kept != i) ps.copy(i, kept);
       ++kept;
     } else {
-      ps.pack(i, send_buf_.data() + static_cast<std::size_t>(fill_[static_cast<std::size_t>(o)]++) * kW);
+      ps.pack(i, send_buf_.data() + static_cast<std::size_t>(fill_[static_cast<std::size_t>(o)]++) * width);
     }
   }
   int total_recv = 0;
@@ -170,13 +179,13 @@ void MpiDomain::migrate(ParticleSet<2>& ps) {
     for (int s = 0; s < 2; ++s)
       if (nb_[s] != MPI_PROC_NULL) {
         send_n[s] = send_count_[static_cast<std::size_t>(nb_[s])];
-        send[s] += static_cast<std::size_t>(send_displ_[static_cast<std::size_t>(nb_[s])]) * kW;
+        send[s] += static_cast<std::size_t>(send_displ_[static_cast<std::size_t>(nb_[s])]) * width;
       }
     swap_counts(send_n, recv_n, kTagMigrate);
     total_recv = recv_n[0] + recv_n[1];
-    recv_buf_.resize(static_cast<std::size_t>(total_recv) * kW);
-    double* const recv[2] = {recv_buf_.data(), recv_buf_.data() + static_cast<std::size_t>(recv_n[0]) * kW};
-    swap_data(send, send_n, recv, recv_n, particle_, kTagMigrate);
+    recv_buf_.resize(static_cast<std::size_t>(total_recv) * width);
+    double* const recv[2] = {recv_buf_.data(), recv_buf_.data() + static_cast<std::size_t>(recv_n[0]) * width};
+    swap_data(send, send_n, recv, recv_n, particle, kTagMigrate);
   } else {
     CommTimer t(*this);
     check(MPI_Alltoall(send_count_.data(), 1, MPI_INT, recv_count_.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
@@ -184,18 +193,20 @@ void MpiDomain::migrate(ParticleSet<2>& ps) {
       recv_displ_[static_cast<std::size_t>(k)] = total_recv;
       total_recv += recv_count_[static_cast<std::size_t>(k)];
     }
-    recv_buf_.resize(static_cast<std::size_t>(total_recv) * kW);
-    check(MPI_Alltoallv(send_buf_.data(), send_count_.data(), send_displ_.data(), particle_, recv_buf_.data(),
-                        recv_count_.data(), recv_displ_.data(), particle_, comm_),
+    recv_buf_.resize(static_cast<std::size_t>(total_recv) * width);
+    check(MPI_Alltoallv(send_buf_.data(), send_count_.data(), send_displ_.data(), particle, recv_buf_.data(),
+                        recv_count_.data(), recv_displ_.data(), particle, comm_),
           "MPI_Alltoallv");
   }
   ps.resize(kept + static_cast<std::size_t>(total_recv));
   for (int k = 0; k < total_recv; ++k)
-    ps.unpack(kept + static_cast<std::size_t>(k), recv_buf_.data() + static_cast<std::size_t>(k) * kW);
+    ps.unpack(kept + static_cast<std::size_t>(k), recv_buf_.data() + static_cast<std::size_t>(k) * width);
   ps.set_owned(kept + static_cast<std::size_t>(total_recv));
 }
 
 void MpiDomain::build_halo(ParticleSet<2>& ps) {
+  const int width = ps.packed_width();
+  const MPI_Datatype particle = particle_type(width);
   const std::size_t n = ps.owned();
   plan_.clear();
   const auto x = ps.x(0);
@@ -210,10 +221,10 @@ void MpiDomain::build_halo(ParticleSet<2>& ps) {
     CommTimer t(*this);
     const int send_n[2] = {static_cast<int>(plan_.exports(0)), static_cast<int>(plan_.exports(1))};
     swap_counts(send_n, import_n, kTagCount);
-    for (int s = 0; s < 2; ++s) halo_recv_[s].resize(static_cast<std::size_t>(import_n[s]) * kW);
+    for (int s = 0; s < 2; ++s) halo_recv_[s].resize(static_cast<std::size_t>(import_n[s]) * width);
     const double* const send[2] = {halo_send_[0].data(), halo_send_[1].data()};
     double* const recv[2] = {halo_recv_[0].data(), halo_recv_[1].data()};
-    swap_data(send, send_n, recv, import_n, particle_, kTagHalo);
+    swap_data(send, send_n, recv, import_n, particle, kTagHalo);
   }
   plan_.set_imports(n, import_n[0], import_n[1]);
   ps.resize(n + plan_.halo());

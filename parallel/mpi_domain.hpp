@@ -117,7 +117,11 @@ class MpiDomain final : public Domain {
   void column_counts(const ParticleSet<2>& ps, std::vector<long>& out);
 
   MPI_Comm comm_;
-  MPI_Datatype particle_ = MPI_DATATYPE_NULL;  // one packed particle (ParticleSet::kPacked doubles)
+  /// One packed particle of `width` doubles (ParticleSet::packed_width(),
+  /// which depends on the scheme), made on first use.
+  MPI_Datatype particle_type(int width);
+  MPI_Datatype particle_ = MPI_DATATYPE_NULL;
+  int particle_width_ = 0;
   ParallelParams params_;
   int rank_ = 0, size_ = 1;
   int nb_[2] = {MPI_PROC_NULL, MPI_PROC_NULL};  // neighbours: [0] rank - 1, [1] rank + 1 (MPI_PROC_NULL at the ends)

@@ -8,6 +8,8 @@
 # checkpoint's metadata, compared without them (and its wall-clock times).
 #
 # Usage: perf/same_bits.sh OLD_BINARY NEW_BINARY [WORK_DIR]
+# SAME_BITS_DROPPED="checkpoint.h5:particles/ax ...": datasets a format
+# change dropped (or added), compared no further; every other must match.
 # Exit 0 when every run matches, 1 when one differs.
 set -eu
 old=$1
@@ -29,7 +31,7 @@ run() {  # run NAME THREADS SCENE KEY=VALUE...
       { echo "$name: the $which binary failed (see $work/$name-$which.log)"; exit 1; }
   done
   /usr/bin/python3 - "$work/$name-old" "$work/$name-new" "$name" <<'EOF'
-import json, pathlib, sys
+import json, os, pathlib, sys
 import h5py
 a, b, name = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), sys.argv[3]
 files = sorted(p.name for p in a.iterdir() if p.suffix in (".csv", ".h5"))
@@ -46,9 +48,13 @@ for fn in files:
         continue
     with h5py.File(a / fn) as fa, h5py.File(b / fn) as fb:
         da, db = datasets(fa), datasets(fb)
-        if da.keys() != db.keys():
-            sys.exit(f"{name}: {fn} holds different datasets")
-        for k in da:
+        # A format change that drops datasets names them in SAME_BITS_DROPPED
+        # ("file:dataset ..."); the rest must match.
+        dropped = set(os.environ.get("SAME_BITS_DROPPED", "").split())
+        only = {f"{fn}:{k}" for k in da.keys() ^ db.keys()}
+        if only - dropped:
+            sys.exit(f"{name}: {fn} holds different datasets ({', '.join(sorted(only - dropped))})")
+        for k in da.keys() & db.keys():
             x, y = da[k], db[k]
             if k.split("/")[-1] == "meta":  # the checkpoint's JSON: versions and dates apart
                 strip = lambda m: {q: v for q, v in json.loads(bytes(m)).items()

@@ -143,7 +143,11 @@ set(MPI_SETS_reef-tank
 set(MPI_SETS_dam-break-delta-plus ${MPI_SETS_dam-break} --set scheme.name=delta-plus
     --set scheme.gradient_correction=surface --set scheme.gradient_correction_depth=0.15)
 set(MPI_SCENE_dam-break-delta-plus dam-break)
-foreach(scene dam-break reef-tank dam-break-delta-plus)
+# The conventional scheme: the leap-frog's half-step columns migrate with
+# their particles (and through a checkpoint, restart_conventional below).
+set(MPI_SETS_dam-break-conventional ${MPI_SETS_dam-break} --set scheme.name=conventional)
+set(MPI_SCENE_dam-break-conventional dam-break)
+foreach(scene dam-break reef-tank dam-break-delta-plus dam-break-conventional)
   set(builtin ${scene})
   if(DEFINED MPI_SCENE_${scene})
     set(builtin ${MPI_SCENE_${scene}})
@@ -191,7 +195,12 @@ add_test(NAME restart_extend
          COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/stop_and_resume.sh" exit0 "${RESTART_DIR}/restart_extend"
                  "$<TARGET_FILE:reefsph> resume '${RESTART_DIR}/restart_extend' --set time.end=0.06 --threads 1 --quiet"
                  ${RESTART_RUN} --set time.end=0.03 --threads 1 --out "${RESTART_DIR}/restart_extend")
-set_tests_properties(restart_settle restart_np2_np3 PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}"
+add_test(NAME restart_conventional
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/stop_and_resume.sh" exit4 "${MPI_RUNS}/dam-break-conventional/restart_conventional"
+                 "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:reefsph> resume '${MPI_RUNS}/dam-break-conventional/restart_conventional' --threads 1 --quiet"
+                 ${MPI_LAUNCH} 2 --oversubscribe $<TARGET_FILE:reefsph> run dam-break ${MPI_SETS_dam-break-conventional}
+                 --quiet --threads 1 --stop-after-steps 400 --out "${MPI_RUNS}/dam-break-conventional/restart_conventional")
+set_tests_properties(restart_settle restart_np2_np3 restart_conventional PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}"
                                                                TIMEOUT ${timeout_300} PROCESSORS 3 LABELS mpi)
 set_tests_properties(restart_sigterm PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT ${timeout_300} PROCESSORS 2 LABELS mpi
                                                 ENVIRONMENT OMP_WAIT_POLICY=passive)

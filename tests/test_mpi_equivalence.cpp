@@ -31,6 +31,7 @@
 #include <numeric>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/h5_support.hpp"
@@ -129,7 +130,7 @@ TEST_P(Equivalence, SameParticlesDiagnosticsAndGaugesAsOneProcess) {
 
 std::vector<Case> cases() {
   std::vector<Case> v;
-  for (const char* scene : {"dam-break", "reef-tank", "dam-break-delta-plus"})
+  for (const char* scene : {"dam-break", "reef-tank", "dam-break-delta-plus", "dam-break-conventional"})
     for (int k = 1; k <= 4; ++k)
       for (int t = 1; t <= 2; ++t) v.push_back({scene, k, t});
   return v;
@@ -147,22 +148,31 @@ INSTANTIATE_TEST_SUITE_P(Runs, Equivalence, ::testing::ValuesIn(cases()), [](con
 // checkpoint holds every carried column at full precision and the cell sort
 // restores the storage order from the particles alone, so nothing is
 // approximated; any difference is a lost or stale piece of state.
-class Restart : public ::testing::TestWithParam<std::string> {};
+// The reef tank's restarts, and the conventional scheme's (its leap-frog
+// carries half-step columns through the checkpoint) on the dam break.
+class Restart : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
 
 TEST_P(Restart, ResumedRunEqualsTheUninterruptedOne) {
-  const std::string scene = "reef-tank", run = GetParam();
+  const auto& [scene, run] = GetParam();
   const auto j = run_json(scene, run);
   ASSERT_EQ(j.at("status"), "completed") << run;
   ASSERT_TRUE(j.contains("resumed")) << run << ": run.json records no resume";
   EXPECT_EQ(j.at("timing").at("steps"), run_json(scene, "serial").at("timing").at("steps"));
   expect_same_snapshots(scene, run);
-  for (const char* f : {"diagnostics.csv", "gauges.csv", "paddle.csv", "waves.json", "snapshots.xdmf"})
-    EXPECT_EQ(slurp(run_dir(scene, run) / f), slurp(run_dir(scene, "serial") / f)) << run << ": " << f << " differs";
+  for (const char* f : {"diagnostics.csv", "gauges.csv", "paddle.csv", "waves.json", "snapshots.xdmf"}) {
+    const auto ref = run_dir(scene, "serial") / f;
+    if (!fs::exists(ref)) continue;  // the dam break has no gauges
+    EXPECT_EQ(slurp(run_dir(scene, run) / f), slurp(ref)) << run << ": " << f << " differs";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Runs, Restart,
-                         ::testing::Values("restart_settle", "restart_np2_np3", "restart_sigterm", "restart_extend"),
-                         [](const auto& param_info) { return param_info.param; });
+                         ::testing::Values(std::pair{"reef-tank", "restart_settle"},
+                                           std::pair{"reef-tank", "restart_np2_np3"},
+                                           std::pair{"reef-tank", "restart_sigterm"},
+                                           std::pair{"reef-tank", "restart_extend"},
+                                           std::pair{"dam-break-conventional", "restart_conventional"}),
+                         [](const auto& param_info) { return param_info.param.second; });
 
 // balance.csv over both invocations of a resumed run: the rows the first
 // wrote before its checkpoint, then the resumed invocation's, starting with

@@ -77,11 +77,14 @@ TEST(Simulation, DampingZoneActsOnlyInsideIt) {
   EXPECT_LT(ke_after({"damping.x_start=-1.0", "damping.x_end=-0.5", "damping.rate=200"}), 0.25 * free);
 }
 
-TEST(Simulation, SchemesAllocateOnlyTheStepLocalColumnsTheyUse) {
-  // The 14 carried columns always; the density gradient and the shift (4)
-  // with particle regularisation (delta-plus); the corrected-gradient
-  // matrix (3) with the gradient correction. A column a scheme does not use
-  // holds no memory, and the memory estimate counts what is allocated.
+TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
+  // Always: the 7 pair inputs (x, v, rho, p, m) and the 3 rates (acc,
+  // drho). The leap-frog (conventional scheme) carries its half-step
+  // velocity and density (3); the Shepard filter (the improved scheme's
+  // default) needs a scratch column (1); particle regularisation
+  // (delta-plus) the density gradient and the shift (4); the gradient
+  // correction its matrix (3). A column a scheme does not use holds no
+  // memory, and the memory estimate counts what is allocated.
   auto columns = [](const std::vector<std::string>& sets, std::size_t& bytes) {
     std::vector<std::string> all{"particles.dp=0.0146"};
     all.insert(all.end(), sets.begin(), sets.end());
@@ -90,15 +93,21 @@ TEST(Simulation, SchemesAllocateOnlyTheStepLocalColumnsTheyUse) {
     Simulation sim(sc, dom, Threading::serial);
     sim.step();  // a step with the wall images of delta-plus's ghosts
     const auto& ps = sim.state().particles;
-    EXPECT_EQ(ps.grad_rho(0).size(), ps.columns_in_use() > 14 ? ps.size() : 0u);
-    EXPECT_EQ(ps.corr(0).size(), ps.columns_in_use() == 21 ? ps.size() : 0u);
+    using PS = ParticleSet<2>;
+    const bool leap_frog = sc.scheme.name == SchemeKind::conventional;
+    EXPECT_EQ(ps.in_use(PS::kVHalf), leap_frog);
+    EXPECT_EQ(ps.packed_width(), leap_frog ? 11 : 8);  // carried columns and the id
+    EXPECT_EQ(ps.work().size(), sc.scheme.shepard_interval > 0 ? ps.size() : 0u);
+    EXPECT_EQ(ps.grad_rho(0).size(), sc.scheme.regularises() ? ps.size() : 0u);
+    EXPECT_EQ(ps.corr(0).size(), sc.scheme.gradient_correction != GradientCorrection::none ? ps.size() : 0u);
     bytes = sim.memory_bytes();
     return ps.columns_in_use();
   };
-  std::size_t improved = 0, delta_plus = 0, corrected = 0;
-  EXPECT_EQ(columns({"scheme.name=improved"}, improved), 14);
-  EXPECT_EQ(columns({"scheme.name=delta-plus"}, delta_plus), 18);
-  EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.gradient_correction=all"}, corrected), 21);
+  std::size_t improved = 0, delta_plus = 0, corrected = 0, conventional = 0;
+  EXPECT_EQ(columns({"scheme.name=improved"}, improved), 11);
+  EXPECT_EQ(columns({"scheme.name=conventional"}, conventional), 13);
+  EXPECT_EQ(columns({"scheme.name=delta-plus"}, delta_plus), 14);
+  EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.gradient_correction=all"}, corrected), 17);
   EXPECT_LT(improved, delta_plus);
   EXPECT_LT(delta_plus, corrected);
 }

@@ -3,14 +3,20 @@
 ///
 /// Hot fields, read and written inside the neighbour loops (positions,
 /// velocities, density, pressure, mass, rates), are separate columns of
-/// doubles; the cold field (global id) is kept apart. Every carried column
-/// (a particle's state, [0, kNumCarried)) is permuted through one permutation
-/// (permute()), so nothing else keeps its own copy of the particle order.
-/// The step-local columns after them ([kNumCarried, kNumColumns): the
-/// regularisation pass's results) are written and read within one step, after
-/// the step's sort: they are neither permuted nor sent with a particle, and
-/// a scheme allocates only those it uses (use_step_local()), so the paper's
-/// schemes, which use none, pay nothing for them.
+/// doubles; the cold field (global id) is kept apart. The columns fall in
+/// two groups:
+///   - carried, [0, kNumCarried): a particle's state from one step to the
+///     next. They are permuted with the particle (permute(), through one
+///     permutation, so nothing else keeps its own copy of the particle
+///     order), sent with it to another rank or as a halo copy (pack()), and
+///     written to checkpoints. The pair inputs (position, velocity, density,
+///     pressure, mass) come first; the leap-frog's half-step velocity and
+///     density follow, and only the leap-frog carries them.
+///   - step-local, [kNumCarried, kNumColumns): written and then read within
+///     one step, after the step's sort (rates, scratch, the regularisation
+///     pass's results): neither permuted nor sent nor checkpointed.
+/// A scheme allocates only the columns it uses (use_columns()): the others
+/// stay empty, and their spans are empty too, so a pass must not touch them.
 ///
 /// Owned and halo particles: indices [0, owned()) are the particles this
 /// process integrates; [owned(), size()) are read-only copies of neighbours'
@@ -28,6 +34,14 @@
 
 namespace reefsph {
 
+/// Which of the optional columns a scheme uses (ParticleSet::use_columns).
+struct ColumnUse {
+  bool half_step = true;       // the leap-frog's half-step velocity and density (carried)
+  bool scratch = true;         // kWork: the Shepard filter's scratch
+  bool regularisation = true;  // the density gradient and the shift (particle regularisation)
+  bool correction = true;      // the corrected-gradient matrix (the gradient correction)
+};
+
 template <int D>
 class ParticleSet {
  public:
@@ -35,30 +49,35 @@ class ParticleSet {
   enum Column : int {
     kX = 0,                 // position, m
     kV = kX + D,            // velocity, m/s
-    kAcc = kV + D,          // acceleration, m/s^2 (derived each step)
-    kVHalf = kAcc + D,      // leap-frog half-step velocity, m/s
-    kRho = kVHalf + D,      // density, kg/m^3
+    kRho = kV + D,          // density, kg/m^3
     kP,                     // pressure, Pa
     kM,                     // mass, kg (per unit depth in 2D)
-    kDrho,                  // density rate, kg/m^3/s (derived each step)
-    kRhoHalf,               // leap-frog half-step density, kg/m^3
+    kVHalf,                 // leap-frog half-step velocity, m/s
+    kRhoHalf = kVHalf + D,  // leap-frog half-step density, kg/m^3
+    kAcc,                   // acceleration, m/s^2 (step-local from here on)
+    kDrho = kAcc + D,       // density rate, kg/m^3/s
     kWork,                  // scratch for passes that must not overwrite inputs
-    kGradRho,               // renormalised density gradient, kg/m^4 (delta-SPH diffusion; step-local)
-    kShift = kGradRho + D,  // particle shift of this step, m (step-local)
-    kCorr = kShift + D,     // corrected-gradient matrix L (xx, xy, yy in 2D; step-local)
+    kGradRho,               // renormalised density gradient, kg/m^4 (delta-SPH diffusion)
+    kShift = kGradRho + D,  // particle shift of this step, m
+    kCorr = kShift + D,     // corrected-gradient matrix L (xx, xy, yy in 2D)
     kNumColumns = kCorr + D * (D + 1) / 2,
-    kNumCarried = kGradRho  // columns [0, kNumCarried) are a particle's state
+    kNumCarried = kAcc,      // columns [0, kNumCarried) are a particle's state
+    kNumPairInputs = kVHalf  // columns [0, kNumPairInputs) are what a neighbour reads
   };
 
-  /// Which step-local columns a scheme uses: the density gradient and the
-  /// shift (particle regularisation), the corrected-gradient matrix (the
-  /// gradient correction). The others are kept empty, so a scheme pays no
-  /// memory for them (their spans are then empty: a pass must not touch
-  /// them). Every column is in use until this is called.
-  void use_step_local(bool regularisation, bool correction) {
-    for (int c = kGradRho; c < kShift + D; ++c) in_use_[c] = regularisation;
-    for (int c = kCorr; c < kNumColumns; ++c) in_use_[c] = correction;
-    for (int c = kNumCarried; c < kNumColumns; ++c) {
+  /// Keep the optional columns `use` names and free the others (the pair
+  /// inputs and the rates are always in use). A column taken into use is
+  /// sized to size() and zeroed. Every column is in use until this is
+  /// called.
+  void use_columns(const ColumnUse& use) {
+    auto set = [&](int first, int last, bool u) {
+      for (int c = first; c < last; ++c) in_use_[c] = u;
+    };
+    set(kVHalf, kNumCarried, use.half_step);
+    set(kWork, kWork + 1, use.scratch);
+    set(kGradRho, kShift + D, use.regularisation);
+    set(kCorr, kNumColumns, use.correction);
+    for (int c = 0; c < kNumColumns; ++c) {
       if (in_use_[c]) {
         cols_[c].reserve(id_.capacity());
         cols_[c].resize(size(), 0.0);
@@ -67,6 +86,7 @@ class ParticleSet {
       }
     }
   }
+  bool in_use(int c) const { return in_use_[c]; }
   /// Columns of doubles allocated per particle slot.
   int columns_in_use() const {
     int n = 0;
@@ -80,15 +100,11 @@ class ParticleSet {
     for (int c = 0; c < kNumColumns; ++c)
       if (in_use_[c]) cols_[c].reserve(n);
     id_.reserve(n);
-    scratch_.reserve(n);
-    scratch_id_.reserve(n);
   }
   void resize(std::size_t n) {
     for (int c = 0; c < kNumColumns; ++c)
       if (in_use_[c]) cols_[c].resize(n, 0.0);
     id_.resize(n, 0);
-    scratch_.resize(n);
-    scratch_id_.resize(n);
     if (owned_ > n) owned_ = n;
   }
   std::size_t size() const { return id_.size(); }
@@ -120,6 +136,7 @@ class ParticleSet {
   std::span<double> drho() { return col(kDrho); }
   std::span<double> rho_half() { return col(kRhoHalf); }
   std::span<double> work() { return col(kWork); }
+  std::span<const double> work() const { return col(kWork); }
   std::span<double> grad_rho(int d) { return col(kGradRho + d); }
   std::span<const double> grad_rho(int d) const { return col(kGradRho + d); }
   std::span<double> shift(int d) { return col(kShift + d); }
@@ -129,37 +146,53 @@ class ParticleSet {
   std::span<std::uint64_t> id() { return id_; }
   std::span<const std::uint64_t> id() const { return id_; }
 
-  /// One particle as kPacked doubles: every carried column, then the id's bits.
-  static constexpr int kPacked = kNumCarried + 1;
+  /// One particle as packed_width() doubles: every carried column in use,
+  /// then the id's bits.
+  int packed_width() const {
+    int n = 1;
+    for (int c = 0; c < kNumCarried; ++c) n += in_use_[c] ? 1 : 0;
+    return n;
+  }
   static_assert(sizeof(std::uint64_t) == sizeof(double));
   void pack(std::size_t i, double* out) const {
-    for (int c = 0; c < kNumCarried; ++c) out[c] = cols_[c][i];
-    std::memcpy(out + kNumCarried, &id_[i], sizeof(double));
+    for (int c = 0; c < kNumCarried; ++c)
+      if (in_use_[c]) *out++ = cols_[c][i];
+    std::memcpy(out, &id_[i], sizeof(double));
   }
   void unpack(std::size_t i, const double* in) {
-    for (int c = 0; c < kNumCarried; ++c) cols_[c][i] = in[c];
-    std::memcpy(&id_[i], in + kNumCarried, sizeof(double));
+    for (int c = 0; c < kNumCarried; ++c)
+      if (in_use_[c]) cols_[c][i] = *in++;
+    std::memcpy(&id_[i], in, sizeof(double));
   }
   /// Copy particle `from` over particle `to` (its carried columns).
   void copy(std::size_t from, std::size_t to) {
-    for (int c = 0; c < kNumCarried; ++c) cols_[c][to] = cols_[c][from];
+    for (int c = 0; c < kNumCarried; ++c)
+      if (in_use_[c]) cols_[c][to] = cols_[c][from];
     id_[to] = id_[from];
   }
 
   /// Reorder every carried column: new[i] = old[perm[i]]. perm must be a
-  /// permutation of [0, size()). Uses preallocated scratch; allocates nothing.
+  /// permutation of [0, size()). The step-local columns are left undefined:
+  /// the acceleration column serves as the scratch (a step derives it after
+  /// its sort), so the permutation allocates nothing and needs no buffer of
+  /// its own.
   void permute(std::span<const std::uint32_t> perm, Threading threading = Threading::serial) {
     assert(perm.size() == size());
     const long n = static_cast<long>(size());
+    auto& scratch = cols_[kAcc];
     for (int k = 0; k < kNumCarried; ++k) {
+      if (!in_use_[k]) continue;
       auto& c = cols_[k];
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
-      for (long i = 0; i < n; ++i) scratch_[static_cast<std::size_t>(i)] = c[perm[static_cast<std::size_t>(i)]];
-      c.swap(scratch_);
+      for (long i = 0; i < n; ++i) scratch[static_cast<std::size_t>(i)] = c[perm[static_cast<std::size_t>(i)]];
+      c.swap(scratch);
     }
+    // The ids through the scratch's bytes, then back.
+    double* const bits = scratch.data();
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
-    for (long i = 0; i < n; ++i) scratch_id_[static_cast<std::size_t>(i)] = id_[perm[static_cast<std::size_t>(i)]];
-    id_.swap(scratch_id_);
+    for (long i = 0; i < n; ++i) std::memcpy(bits + i, &id_[perm[static_cast<std::size_t>(i)]], sizeof(double));
+#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
+    for (long i = 0; i < n; ++i) std::memcpy(&id_[static_cast<std::size_t>(i)], bits + i, sizeof(double));
   }
 
  private:
@@ -171,8 +204,6 @@ class ParticleSet {
     return a;
   }
   std::vector<std::uint64_t> id_;
-  std::vector<double> scratch_;
-  std::vector<std::uint64_t> scratch_id_;
   std::size_t owned_ = 0;
 };
 

@@ -22,6 +22,7 @@ class ConventionalScheme final : public Scheme {
   const char* name() const override { return "conventional"; }
   const char* kernel_name() const override { return "cubic-spline"; }
   const char* integrator_name() const override { return LeapFrog::name; }
+  bool carries_half_step() const override { return true; }
   double support() const override { return kernel_.support(); }
 
   void step(StepContext& ctx) override {

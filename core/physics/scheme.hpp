@@ -56,6 +56,9 @@ class Scheme {
   virtual const char* name() const = 0;
   virtual const char* kernel_name() const = 0;
   virtual const char* integrator_name() const = 0;
+  /// Whether the integrator keeps the half-step velocity and density from
+  /// one step to the next (the leap-frog does; ParticleSet::kVHalf).
+  virtual bool carries_half_step() const { return false; }
   /// Radius of the kernel's support, m: the reach of every pair pass, and so
   /// the side of the neighbour-search cells.
   virtual double support() const = 0;

@@ -25,8 +25,17 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
     state_ = std::move(*restored);
   else
     state_.particles = fill_water(scene_, walls_, &warnings_);
-  state_.particles.use_step_local(scene_.scheme.regularises(),
-                                  scene_.scheme.gradient_correction != GradientCorrection::none);
+  ColumnUse use;
+  use.half_step = scheme_->carries_half_step();
+  use.scratch = scene_.scheme.shepard_interval > 0;
+  use.regularisation = scene_.scheme.regularises();
+  use.correction = scene_.scheme.gradient_correction != GradientCorrection::none;
+  // A checkpoint holds the carried columns its scheme used; the scene a run
+  // resumes is the one that wrote it (load_resume_point checks), so a
+  // carried column the scheme needs is there.
+  if (restored && use.half_step && !state_.particles.in_use(ParticleSet<2>::kVHalf))
+    throw std::runtime_error("the checkpoint holds no half-step columns, which the leap-frog needs");
+  state_.particles.use_columns(use);
   if (state_.particles.size() == 0)
     throw InputError(scene_.source + ": water: the [[water]] regions hold no lattice point at dp = " +
                      toml_text(Value(scene_.particles.dp)) + " m");
@@ -276,8 +285,9 @@ std::size_t Simulation::global_particles() {
 }
 
 std::size_t Simulation::memory_bytes() const {
-  const std::size_t per_particle = static_cast<std::size_t>(state_.particles.columns_in_use() + 1) * sizeof(double) +
-                                   2 * sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t);
+  // The columns, the id, and the cell sort's cell and permutation.
+  const std::size_t per_particle = static_cast<std::size_t>(state_.particles.columns_in_use()) * sizeof(double) +
+                                   sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t);
   const std::size_t per_cell = CellList<2>::kStencil * sizeof(std::int32_t) + 4 * sizeof(std::uint32_t);
   return state_.particles.capacity() * per_particle + cells_.cells() * per_cell;
 }

@@ -158,14 +158,17 @@ class Simulation {
     auto& ps = state_.particles;
     const long n = static_cast<long>(ps.owned());
     auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1);
+    const bool half = ps.in_use(ParticleSet<2>::kVHalf);  // the leap-frog's
 #pragma omp parallel for schedule(static) if (threading_ == Threading::openmp)
     for (long li = 0; li < n; ++li) {
       const auto i = static_cast<std::size_t>(li);
       const double f = factor(i);
       vx[i] *= f;
       vy[i] *= f;
-      hx[i] *= f;
-      hy[i] *= f;
+      if (half) {
+        hx[i] *= f;
+        hy[i] *= f;
+      }
     }
   }
 

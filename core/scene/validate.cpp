@@ -58,14 +58,14 @@ std::string num(double v) {
 }
 
 /// Bytes per particle at a run's peak: the particle columns, cells and
-/// buffers (380, the conventional scheme's peak before the step-local
-/// columns were left out where unused), with the pairs and images on top.
-/// For the reef tank at 287,714 particles this gives 405, 468 and 508
-/// bytes against the 318, 371 and 450 measured for conventional, improved
-/// (h = 1.5 dp) and delta-plus (h = 2 dp) (perf/speed.md): an upper bound
-/// of what a machine can run; `reefsph check` estimates a run's own peak
-/// more closely.
-double peak_bytes_per_particle(const Scene& sc) { return 380.0 + pair_and_image_bytes_per_particle(sc); }
+/// buffers (320, a margin over the conventional scheme's measured peak),
+/// with the pairs and images on top. For the reef tank at 287,714
+/// particles this gives 320, 384 and 448 bytes against the 294, 324 and
+/// 403 measured for conventional, improved (h = 1.5 dp) and delta-plus
+/// (h = 2 dp) on 2026-12-21 (perf/speed.md): an upper bound of what a
+/// machine can run; `reefsph check` estimates a run's own peak more
+/// closely.
+double peak_bytes_per_particle(const Scene& sc) { return 320.0 + pair_and_image_bytes_per_particle(sc); }
 
 }  // namespace
 
