@@ -55,7 +55,8 @@ Checkpoint read_one(const std::filesystem::path& path) {
   const std::string p = path.string();
   const H5Handle file = hold(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + p);
   const std::string format = h5::read_string_attribute(file.get(), "format");
-  if (format != kFormat && format != kFormat1) throw std::runtime_error("not a reefsph checkpoint");
+  if (format != kFormat && format != kFormat1)
+    throw std::runtime_error("format '" + format + "': not a reefsph checkpoint this version reads (formats 1 and 2)");
   const auto id = read_all<std::uint64_t>(file.get(), "/particles/id", H5T_NATIVE_UINT64);
   PS& ps = ck.state.particles;
   ColumnUse use;  // the half-step columns as the file has them; the step-local ones none

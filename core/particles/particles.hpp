@@ -61,14 +61,13 @@ class ParticleSet {
     kShift = kGradRho + D,  // particle shift of this step, m
     kCorr = kShift + D,     // corrected-gradient matrix L (xx, xy, yy in 2D)
     kNumColumns = kCorr + D * (D + 1) / 2,
-    kNumCarried = kAcc,      // columns [0, kNumCarried) are a particle's state
-    kNumPairInputs = kVHalf  // columns [0, kNumPairInputs) are what a neighbour reads
+    kNumCarried = kAcc  // columns [0, kNumCarried) are a particle's state
   };
 
   /// Keep the optional columns `use` names and free the others (the pair
   /// inputs and the rates are always in use). A column taken into use is
-  /// sized to size() and zeroed. Every column is in use until this is
-  /// called.
+  /// sized to size(), its new entries zero. Every column is in use until
+  /// this is called.
   void use_columns(const ColumnUse& use) {
     auto set = [&](int first, int last, bool u) {
       for (int c = first; c < last; ++c) in_use_[c] = u;
