@@ -98,6 +98,17 @@ nlohmann::json run_json(const std::string& scene, const std::string& run) {
   return nlohmann::json::parse(slurp(run_dir(scene, run) / "run.json"));
 }
 
+/// Each of `files` the one-process run wrote (a dam break writes no gauge
+/// files) is byte for byte the same in `run`.
+void expect_same_files_as_serial(const std::string& scene, const std::string& run,
+                                 std::initializer_list<const char*> files) {
+  for (const char* f : files) {
+    const auto ref = run_dir(scene, "serial") / f;
+    if (!fs::exists(ref)) continue;
+    EXPECT_EQ(slurp(run_dir(scene, run) / f), slurp(ref)) << run << ": " << f << " differs from the one-process run";
+  }
+}
+
 struct Case {
   std::string scene;
   int ranks, threads;
@@ -121,11 +132,7 @@ TEST_P(Equivalence, SameParticlesDiagnosticsAndGaugesAsOneProcess) {
   ASSERT_EQ(j.at("parallel").at("threads").get<int>(), c.threads);
   EXPECT_EQ(j.at("timing").at("steps"), run_json(c.scene, "serial").at("timing").at("steps"));
   expect_same_snapshots(c.scene, run);
-  for (const char* f : {"diagnostics.csv", "gauges.csv", "paddle.csv"}) {
-    const auto ref = run_dir(c.scene, "serial") / f;
-    if (!fs::exists(ref)) continue;
-    EXPECT_EQ(slurp(run_dir(c.scene, run) / f), slurp(ref)) << f << " differs from the one-process run";
-  }
+  expect_same_files_as_serial(c.scene, run, {"diagnostics.csv", "gauges.csv", "paddle.csv"});
 }
 
 std::vector<Case> cases() {
@@ -159,11 +166,8 @@ TEST_P(Restart, ResumedRunEqualsTheUninterruptedOne) {
   ASSERT_TRUE(j.contains("resumed")) << run << ": run.json records no resume";
   EXPECT_EQ(j.at("timing").at("steps"), run_json(scene, "serial").at("timing").at("steps"));
   expect_same_snapshots(scene, run);
-  for (const char* f : {"diagnostics.csv", "gauges.csv", "paddle.csv", "waves.json", "snapshots.xdmf"}) {
-    const auto ref = run_dir(scene, "serial") / f;
-    if (!fs::exists(ref)) continue;  // the dam break has no gauges
-    EXPECT_EQ(slurp(run_dir(scene, run) / f), slurp(ref)) << run << ": " << f << " differs";
-  }
+  expect_same_files_as_serial(scene, run,
+                              {"diagnostics.csv", "gauges.csv", "paddle.csv", "waves.json", "snapshots.xdmf"});
 }
 
 INSTANTIATE_TEST_SUITE_P(Runs, Restart,
