@@ -1,6 +1,7 @@
 /// \file h5_util.cpp
 #include "parallel/h5_util.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -27,13 +28,14 @@ Access access_for(MPI_Comm comm) {
 }
 
 Rows rows_of(std::size_t n, MPI_Comm comm) {
-  if (comm == MPI_COMM_NULL) return {n, 0};
+  if (comm == MPI_COMM_NULL) return {n, 0, n};
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  unsigned long local = n, before = 0, all = 0;
+  unsigned long local = n, before = 0, all = 0, most = 0;
   MPI_Exscan(&local, &before, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm);
   MPI_Allreduce(&local, &all, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm);
-  return {all, rank == 0 ? 0 : before};  // MPI_Exscan leaves rank 0's result undefined
+  MPI_Allreduce(&local, &most, 1, MPI_UNSIGNED_LONG, MPI_MAX, comm);
+  return {all, rank == 0 ? 0 : before, most};  // MPI_Exscan leaves rank 0's result undefined
 }
 
 void write_rows(hid_t where, const std::string& name, hid_t type, const void* data, std::size_t n, std::size_t cols,
@@ -54,6 +56,35 @@ void write_rows(hid_t where, const std::string& name, hid_t type, const void* da
   }
   if (rows.total > 0)
     check(H5Dwrite(ds.get(), type, mem_space.get(), file_space.get(), transfer, data), "H5Dwrite " + name);
+}
+
+void write_rows_chunked(hid_t where, const std::string& name, hid_t type, std::size_t n, std::size_t cols,
+                        const Rows& rows, hid_t transfer, const RowFiller& fill, std::size_t chunk_rows) {
+  if (chunk_rows == 0) throw std::invalid_argument("write_rows_chunked: chunk_rows must be positive");
+  const int rank = cols == 1 ? 1 : 2;
+  hsize_t dims[2] = {rows.total, cols};
+  const H5Handle file_space = hold(H5Screate_simple(rank, dims, nullptr), H5Sclose, "H5Screate_simple");
+  const H5Handle ds =
+      hold(H5Dcreate2(where, name.c_str(), type, file_space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+           "creating dataset " + name);
+  const std::size_t row_bytes = H5Tget_size(type) * cols;
+  std::vector<unsigned char> buf(std::min(n, chunk_rows) * row_bytes + 1);  // +1: data() is never null
+  const unsigned long long writes = (rows.most + chunk_rows - 1) / chunk_rows;
+  for (unsigned long long w = 0; w < writes; ++w) {
+    const std::size_t first = static_cast<std::size_t>(w) * chunk_rows;
+    const std::size_t count = first < n ? std::min(chunk_rows, n - first) : 0;
+    hsize_t start[2] = {rows.offset + first, 0}, size[2] = {count, cols};
+    const H5Handle mem_space = hold(H5Screate_simple(rank, size, nullptr), H5Sclose, "H5Screate_simple");
+    if (count > 0) {
+      fill(first, count, buf.data());
+      check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr),
+            "H5Sselect_hyperslab");
+    } else {
+      H5Sselect_none(file_space.get());
+      H5Sselect_none(mem_space.get());
+    }
+    check(H5Dwrite(ds.get(), type, mem_space.get(), file_space.get(), transfer, buf.data()), "H5Dwrite " + name);
+  }
 }
 
 void write_string_attribute(hid_t where, const std::string& name, const std::string& text) {

@@ -8,6 +8,8 @@
 #include <hdf5.h>
 #include <mpi.h>
 
+#include <cstddef>
+#include <functional>
 #include <string>
 
 #include "parallel/h5_handle.hpp"
@@ -32,13 +34,14 @@ struct Access {
 Access access_for(MPI_Comm comm);
 
 /// Where this rank's rows go in a dataset written by every rank: `total`
-/// rows in all, this rank's from `offset`.
+/// rows in all, this rank's from `offset`; `most`: the most rows any one rank
+/// holds.
 struct Rows {
-  unsigned long long total = 0, offset = 0;
+  unsigned long long total = 0, offset = 0, most = 0;
 };
 
 /// This rank's `n` rows after the lower ranks' (rank order), of all the
-/// ranks' rows (collective); with MPI_COMM_NULL, {n, 0}.
+/// ranks' rows (collective); with MPI_COMM_NULL, {n, 0, n}.
 Rows rows_of(std::size_t n, MPI_Comm comm);
 
 /// Create dataset `name` in `where` of rows.total rows of `cols` values (1: a
@@ -48,6 +51,21 @@ Rows rows_of(std::size_t n, MPI_Comm comm);
 /// selection.
 void write_rows(hid_t where, const std::string& name, hid_t type, const void* data, std::size_t n, std::size_t cols,
                 const Rows& rows, hid_t transfer);
+
+/// Writes rows [first, first + count) of this rank's rows, `cols` values of
+/// the dataset's type each, to `out`.
+using RowFiller = std::function<void(std::size_t first, std::size_t count, void* out)>;
+/// Rows a chunked write passes at a time: 128 KiB of two doubles a row.
+inline constexpr std::size_t kChunkRows = 8192;
+
+/// As write_rows, for rows this rank does not hold as one array (columns to
+/// interleave, values to compute): `fill` writes them into one buffer of at
+/// most `chunk_rows` rows, written in turn, so that the memory a write takes
+/// does not grow with the particles. Collective as write_rows: every rank
+/// makes ceil(rows.most / chunk_rows) writes, a rank whose rows have run out
+/// with an empty selection.
+void write_rows_chunked(hid_t where, const std::string& name, hid_t type, std::size_t n, std::size_t cols,
+                        const Rows& rows, hid_t transfer, const RowFiller& fill, std::size_t chunk_rows = kChunkRows);
 
 /// While one lives, HDF5 prints no error stack of its own: for calls whose
 /// failure the caller handles (a fallback, or an exception that says it).

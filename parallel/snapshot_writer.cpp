@@ -172,23 +172,31 @@ void SnapshotWriter::write(const SimState& st) {
         hold(H5Acreate2(g.get(), "step", H5T_NATIVE_LONG, sp.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "step");
     check(H5Awrite(b.get(), H5T_NATIVE_LONG, &st.step), "H5Awrite step");
   }
-  ids_.assign(ps.id().begin(), ps.id().begin() + static_cast<long>(n));
-  write_dataset(g.get(), "id", H5T_NATIVE_UINT64, ids_.data(), n, 1);
-  buf_.resize(2 * n);
-  for (int field = 0; field < 2; ++field) {
-    for (std::size_t i = 0; i < n; ++i)
-      for (int d = 0; d < 2; ++d) buf_[2 * i + d] = field == 0 ? ps.x(d)[i] : ps.v(d)[i];
-    write_dataset(g.get(), field == 0 ? "position" : "velocity", H5T_NATIVE_DOUBLE, buf_.data(), n, 2);
+  write_dataset(g.get(), "id", H5T_NATIVE_UINT64, ps.id().data(), n, 1);
+  // Positions and velocities are rows of two, interleaved from two columns
+  // a chunk at a time: no copy of the particles' size is ever made.
+  for (const int first_col : {ParticleSet<2>::kX, ParticleSet<2>::kV}) {
+    const double* cx = ps.data(first_col);
+    const double* cy = ps.data(first_col + 1);
+    h5::write_rows_chunked(g.get(), first_col == ParticleSet<2>::kX ? "position" : "velocity", H5T_NATIVE_DOUBLE, n, 2,
+                           rows, transfer_.get(), [&](std::size_t from, std::size_t count, void* out) {
+                             auto* o = static_cast<double*>(out);
+                             for (std::size_t i = 0; i < count; ++i) {
+                               o[2 * i] = cx[from + i];
+                               o[2 * i + 1] = cy[from + i];
+                             }
+                           });
   }
   // Vertex connectivity 0..N-1, shared by every snapshot of N particles:
   // ParaView draws points only as cells, and XDMF's Polyvertex topology
   // needs it explicitly.
   const std::string vertices = "vertices_" + std::to_string(total_);
-  if (H5Lexists(file.get(), vertices.c_str(), H5P_DEFAULT) <= 0) {
-    ids_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) ids_[i] = offset_ + i;
-    write_dataset(file.get(), vertices.c_str(), H5T_NATIVE_UINT64, ids_.data(), n, 1);
-  }
+  if (H5Lexists(file.get(), vertices.c_str(), H5P_DEFAULT) <= 0)
+    h5::write_rows_chunked(file.get(), vertices, H5T_NATIVE_UINT64, n, 1, rows, transfer_.get(),
+                           [&](std::size_t from, std::size_t count, void* out) {
+                             auto* o = static_cast<std::uint64_t*>(out);
+                             for (std::size_t i = 0; i < count; ++i) o[i] = offset_ + from + i;
+                           });
   write_dataset(g.get(), "density", H5T_NATIVE_DOUBLE, ps.rho().data(), n, 1);
   write_dataset(g.get(), "pressure", H5T_NATIVE_DOUBLE, ps.p().data(), n, 1);
   check(g.close(), "H5Gclose");

@@ -65,8 +65,6 @@ class SnapshotWriter {
   int rank_ = 0;
   unsigned long long total_ = 0, offset_ = 0;  // rows of this snapshot: all, and before this rank's
   std::vector<Entry> entries_;
-  std::vector<double> buf_;
-  std::vector<std::uint64_t> ids_;
 };
 
 }  // namespace reefsph

@@ -214,6 +214,15 @@ add_test(NAME mpi_rank_failure
                  --quiet --threads 1 --set time.end=0.01 --force --out "${MPI_RUNS}/rank_failure")
 set_tests_properties(mpi_rank_failure PROPERTIES ENVIRONMENT "${MPI_ENV};REEFSPH_INJECT_FAULT=error:20:1" TIMEOUT ${timeout_120}
                                                  PROCESSORS 2 LABELS mpi)
+# The chunked writer of the result files' rows, as one process (unit) and at
+# three ranks holding different numbers of chunks (mpi). Its own main
+# starts MPI.
+add_executable(test_h5_rows test_h5_rows.cpp)
+target_link_libraries(test_h5_rows PRIVATE reefsph::parallel GTest::gtest reefsph_warnings)
+add_test(NAME h5_rows_serial COMMAND test_h5_rows)
+set_tests_properties(h5_rows_serial PROPERTIES TIMEOUT ${timeout_60} LABELS unit PROCESSORS 1)
+add_test(NAME h5_rows_np3 COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:test_h5_rows>)
+set_tests_properties(h5_rows_np3 PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT ${timeout_60} LABELS mpi PROCESSORS 3)
 add_executable(test_mpi_equivalence test_mpi_equivalence.cpp)
 target_link_libraries(test_mpi_equivalence PRIVATE reefsph_testing reefsph::parallel nlohmann_json::nlohmann_json)
 target_compile_definitions(test_mpi_equivalence PRIVATE REEFSPH_MPI_RUNS="${MPI_RUNS}")
