@@ -184,15 +184,14 @@ Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::js
   // Peak resident memory: a run's process before its particles (19 MB:
   // libraries, MPI and HDF5; a run of ten particles peaks at 19.4), the
   // particle columns and cells (Simulation::memory_bytes), the recorded
-  // pairs and wall images (pair_and_image_bytes_per_particle), and 25 bytes
-  // per particle of scratch (the rest of the peak, fitted to six runs).
-  // Measured with /usr/bin/time (perf/speed.md, 2026-12-21), this model in
-  // brackets: at 287,714 particles delta-plus at h = 2 dp 109.0 MB (113.9),
-  // at 2.5 dp 127.9 (127.0), improved at 1.5 dp 90.7 (90.0), conventional
-  // at 1.5 dp 80.7 (77.4); at 1,151,621 delta-plus at 2 dp 388.2 (397.8),
-  // improved at 1.5 dp 311.7 (301.9).
+  // pairs and wall images (pair_and_image_bytes_per_particle), and 10 bytes
+  // per particle of scratch. Measured with /usr/bin/time (perf/speed.md,
+  // 2026-12-21), this model in brackets: at 287,714 particles delta-plus at
+  // h = 2 dp 106.9 MB (109.6), at 2.5 dp 126.5 (122.7), improved at 1.5 dp
+  // 85.1 (85.7), conventional at 1.5 dp 77.0 (73.1); at 1,151,621
+  // delta-plus at 2 dp 360.7 (380.5), improved at 1.5 dp 284.1 (284.7).
   const double bytes =
-      19e6 + static_cast<double>(sim.memory_bytes()) + n * (25.0 + pair_and_image_bytes_per_particle(s));
+      19e6 + static_cast<double>(sim.memory_bytes()) + n * (10.0 + pair_and_image_bytes_per_particle(s));
   add("memory_bytes", static_cast<long>(bytes));
   add("threads", static_cast<long>(threads));
   const std::string scheme = name_of(s.scheme.name);

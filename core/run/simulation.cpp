@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "core/geometry/lattice.hpp"
 #include "core/waves/gauges.hpp"
@@ -87,6 +90,13 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
   column_sums_.assign(static_cast<std::size_t>(grid.n[0]) * kDiagnosticSums, 0.0);
   // Sort once so that the initial state is already in cell order.
   redistribute();
+#ifdef __GLIBC__
+  // The set-up frees megabytes of small blocks (the lattice fill hashes
+  // every particle) that glibc keeps in its heap, resident, for reuse; a
+  // run then allocates few of them. Handing their pages back lowers the
+  // peak by 1.4 to 5.6 MB at 287,714 particles (perf/speed.md).
+  malloc_trim(0);
+#endif
 }
 
 void Simulation::redistribute() {
