@@ -1,8 +1,9 @@
 /// \file h5_util.hpp
 /// The few HDF5 calls the snapshot writer and the checkpoint share: failures
 /// as exceptions naming the call, identifiers held by H5Handle (so every path
-/// out of a write closes what it opened), and one writer of a block of rows
-/// that every rank of a parallel run calls collectively.
+/// out of a write closes what it opened), and the writers of a block of rows
+/// (from one array, or filled a chunk at a time) that every rank of a
+/// parallel run calls collectively.
 #pragma once
 
 #include <hdf5.h>
