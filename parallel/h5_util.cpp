@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace reefsph::h5 {
@@ -38,52 +39,59 @@ Rows rows_of(std::size_t n, MPI_Comm comm) {
   return {all, rank == 0 ? 0 : before, most};  // MPI_Exscan leaves rank 0's result undefined
 }
 
-void write_rows(hid_t where, const std::string& name, hid_t type, const void* data, std::size_t n, std::size_t cols,
-                const Rows& rows, hid_t transfer) {
+namespace {
+
+/// A dataset of `total` rows of `cols` values (1: a vector) and its file
+/// space, which each write selects its rows in.
+struct RowsDataset {
+  H5Handle space, ds;
+  int rank;
+};
+
+RowsDataset create_rows(hid_t where, const std::string& name, hid_t type, unsigned long long total, std::size_t cols) {
   const int rank = cols == 1 ? 1 : 2;
-  hsize_t dims[2] = {rows.total, cols};
-  const H5Handle file_space = hold(H5Screate_simple(rank, dims, nullptr), H5Sclose, "H5Screate_simple");
-  const H5Handle ds =
-      hold(H5Dcreate2(where, name.c_str(), type, file_space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
-           "creating dataset " + name);
-  hsize_t start[2] = {rows.offset, 0}, count[2] = {n, cols};
-  const H5Handle mem_space = hold(H5Screate_simple(rank, count, nullptr), H5Sclose, "H5Screate_simple");
-  if (n > 0) {
-    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), "H5Sselect_hyperslab");
+  hsize_t dims[2] = {total, cols};
+  H5Handle space = hold(H5Screate_simple(rank, dims, nullptr), H5Sclose, "H5Screate_simple");
+  H5Handle ds = hold(H5Dcreate2(where, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                     H5Dclose, "creating dataset " + name);
+  return {std::move(space), std::move(ds), rank};
+}
+
+/// Rows [first, first + count) of `d` from `data`; with count 0 an empty
+/// selection, so that a rank without rows still takes part in the
+/// collective write.
+void write_slab(const RowsDataset& d, const std::string& name, hid_t type, unsigned long long first, std::size_t count,
+                std::size_t cols, hid_t transfer, const void* data) {
+  hsize_t start[2] = {first, 0}, size[2] = {count, cols};
+  const H5Handle mem_space = hold(H5Screate_simple(d.rank, size, nullptr), H5Sclose, "H5Screate_simple");
+  if (count > 0) {
+    check(H5Sselect_hyperslab(d.space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr), "H5Sselect_hyperslab");
   } else {
-    H5Sselect_none(file_space.get());
+    H5Sselect_none(d.space.get());
     H5Sselect_none(mem_space.get());
   }
-  if (rows.total > 0)
-    check(H5Dwrite(ds.get(), type, mem_space.get(), file_space.get(), transfer, data), "H5Dwrite " + name);
+  check(H5Dwrite(d.ds.get(), type, mem_space.get(), d.space.get(), transfer, data), "H5Dwrite " + name);
+}
+
+}  // namespace
+
+void write_rows(hid_t where, const std::string& name, hid_t type, const void* data, std::size_t n, std::size_t cols,
+                const Rows& rows, hid_t transfer) {
+  const RowsDataset d = create_rows(where, name, type, rows.total, cols);
+  if (rows.total > 0) write_slab(d, name, type, rows.offset, n, cols, transfer, data);
 }
 
 void write_rows_chunked(hid_t where, const std::string& name, hid_t type, std::size_t n, std::size_t cols,
                         const Rows& rows, hid_t transfer, const RowFiller& fill, std::size_t chunk_rows) {
   if (chunk_rows == 0) throw std::invalid_argument("write_rows_chunked: chunk_rows must be positive");
-  const int rank = cols == 1 ? 1 : 2;
-  hsize_t dims[2] = {rows.total, cols};
-  const H5Handle file_space = hold(H5Screate_simple(rank, dims, nullptr), H5Sclose, "H5Screate_simple");
-  const H5Handle ds =
-      hold(H5Dcreate2(where, name.c_str(), type, file_space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
-           "creating dataset " + name);
-  const std::size_t row_bytes = H5Tget_size(type) * cols;
-  std::vector<unsigned char> buf(std::min(n, chunk_rows) * row_bytes + 1);  // +1: data() is never null
+  const RowsDataset d = create_rows(where, name, type, rows.total, cols);
+  std::vector<unsigned char> buf(std::min(n, chunk_rows) * H5Tget_size(type) * cols + 1);  // +1: data() never null
   const unsigned long long writes = (rows.most + chunk_rows - 1) / chunk_rows;
   for (unsigned long long w = 0; w < writes; ++w) {
     const std::size_t first = static_cast<std::size_t>(w) * chunk_rows;
     const std::size_t count = first < n ? std::min(chunk_rows, n - first) : 0;
-    hsize_t start[2] = {rows.offset + first, 0}, size[2] = {count, cols};
-    const H5Handle mem_space = hold(H5Screate_simple(rank, size, nullptr), H5Sclose, "H5Screate_simple");
-    if (count > 0) {
-      fill(first, count, buf.data());
-      check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr),
-            "H5Sselect_hyperslab");
-    } else {
-      H5Sselect_none(file_space.get());
-      H5Sselect_none(mem_space.get());
-    }
-    check(H5Dwrite(ds.get(), type, mem_space.get(), file_space.get(), transfer, buf.data()), "H5Dwrite " + name);
+    if (count > 0) fill(first, count, buf.data());
+    write_slab(d, name, type, rows.offset + first, count, cols, transfer, buf.data());
   }
 }
 
