@@ -12,12 +12,6 @@ namespace reefsph {
 using h5::check;
 using h5::hold;
 
-/// Rows [offset, offset + n) of a dataset of `total` rows (h5::write_rows).
-void SnapshotWriter::write_dataset(std::int64_t where, const char* name, std::int64_t type, const void* data,
-                                   std::size_t n, std::size_t cols) const {
-  h5::write_rows(where, name, type, data, n, cols, {total_, offset_}, transfer_.get());
-}
-
 SnapshotWriter::SnapshotWriter(const std::filesystem::path& dir, MPI_Comm comm, std::optional<std::size_t> resume_from,
                                std::string stem)
     : dir_(dir), stem_(std::move(stem)), access_(H5P_DEFAULT, nullptr), transfer_(H5P_DEFAULT, nullptr), comm_(comm) {
@@ -154,8 +148,6 @@ void SnapshotWriter::write(const SimState& st) {
   const std::size_t n = ps.owned();
   // This rank's rows follow the lower ranks' (rank order, then cell order).
   const h5::Rows rows = h5::rows_of(n, comm_);
-  total_ = rows.total;
-  offset_ = rows.offset;
   char name[32];
   std::snprintf(name, sizeof name, "%06zu", entries_.size());
   const std::string group = std::string("/snapshots/") + name;
@@ -172,14 +164,15 @@ void SnapshotWriter::write(const SimState& st) {
         hold(H5Acreate2(g.get(), "step", H5T_NATIVE_LONG, sp.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "step");
     check(H5Awrite(b.get(), H5T_NATIVE_LONG, &st.step), "H5Awrite step");
   }
-  write_dataset(g.get(), "id", H5T_NATIVE_UINT64, ps.id().data(), n, 1);
+  const hid_t xfer = transfer_.get();
+  h5::write_rows(g.get(), "id", H5T_NATIVE_UINT64, ps.id().data(), n, 1, rows, xfer);
   // Positions and velocities are rows of two, interleaved from two columns
   // a chunk at a time: no copy of the particles' size is ever made.
   for (const int first_col : {ParticleSet<2>::kX, ParticleSet<2>::kV}) {
     const double* cx = ps.data(first_col);
     const double* cy = ps.data(first_col + 1);
     h5::write_rows_chunked(g.get(), first_col == ParticleSet<2>::kX ? "position" : "velocity", H5T_NATIVE_DOUBLE, n, 2,
-                           rows, transfer_.get(), [&](std::size_t from, std::size_t count, void* out) {
+                           rows, xfer, [&](std::size_t from, std::size_t count, void* out) {
                              auto* o = static_cast<double*>(out);
                              for (std::size_t i = 0; i < count; ++i) {
                                o[2 * i] = cx[from + i];
@@ -190,18 +183,18 @@ void SnapshotWriter::write(const SimState& st) {
   // Vertex connectivity 0..N-1, shared by every snapshot of N particles:
   // ParaView draws points only as cells, and XDMF's Polyvertex topology
   // needs it explicitly.
-  const std::string vertices = "vertices_" + std::to_string(total_);
+  const std::string vertices = "vertices_" + std::to_string(rows.total);
   if (H5Lexists(file.get(), vertices.c_str(), H5P_DEFAULT) <= 0)
-    h5::write_rows_chunked(file.get(), vertices, H5T_NATIVE_UINT64, n, 1, rows, transfer_.get(),
+    h5::write_rows_chunked(file.get(), vertices, H5T_NATIVE_UINT64, n, 1, rows, xfer,
                            [&](std::size_t from, std::size_t count, void* out) {
                              auto* o = static_cast<std::uint64_t*>(out);
-                             for (std::size_t i = 0; i < count; ++i) o[i] = offset_ + from + i;
+                             for (std::size_t i = 0; i < count; ++i) o[i] = rows.offset + from + i;
                            });
-  write_dataset(g.get(), "density", H5T_NATIVE_DOUBLE, ps.rho().data(), n, 1);
-  write_dataset(g.get(), "pressure", H5T_NATIVE_DOUBLE, ps.p().data(), n, 1);
+  h5::write_rows(g.get(), "density", H5T_NATIVE_DOUBLE, ps.rho().data(), n, 1, rows, xfer);
+  h5::write_rows(g.get(), "pressure", H5T_NATIVE_DOUBLE, ps.p().data(), n, 1, rows, xfer);
   check(g.close(), "H5Gclose");
   check(file.close(), "H5Fclose");
-  entries_.push_back({group, st.time, static_cast<std::size_t>(total_)});
+  entries_.push_back({group, st.time, static_cast<std::size_t>(rows.total)});
   if (rank_ == 0) write_xdmf();
 }
 

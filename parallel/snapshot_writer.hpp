@@ -17,7 +17,6 @@
 
 #include <mpi.h>
 
-#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -51,8 +50,6 @@ class SnapshotWriter {
   void write_xdmf() const;
   /// Read the first `keep` snapshots' entries and unlink the later groups.
   void reopen(std::size_t keep);
-  void write_dataset(std::int64_t where, const char* name, std::int64_t type, const void* data, std::size_t n,
-                     std::size_t cols) const;
   struct Entry {
     std::string group;
     double time;
@@ -63,7 +60,6 @@ class SnapshotWriter {
   H5Handle access_, transfer_;  // property lists (H5P_DEFAULT, not closed, in serial)
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0;
-  unsigned long long total_ = 0, offset_ = 0;  // rows of this snapshot: all, and before this rank's
   std::vector<Entry> entries_;
 };
 
