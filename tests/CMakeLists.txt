@@ -147,7 +147,12 @@ set(MPI_SCENE_dam-break-delta-plus dam-break)
 # their particles (and through a checkpoint, restart_conventional below).
 set(MPI_SETS_dam-break-conventional ${MPI_SETS_dam-break} --set scheme.name=conventional)
 set(MPI_SCENE_dam-break-conventional dam-break)
-foreach(scene dam-break reef-tank dam-break-delta-plus dam-break-conventional)
+# The reef tank with scheme.integrator = "leap-frog": delta-plus's shift,
+# Fourtakas' diffusion and the wall images in one fused pass, the half-step
+# columns carried across slab boundaries.
+set(MPI_SETS_reef-tank-leap-frog ${MPI_SETS_reef-tank} --set scheme.integrator=leap-frog)
+set(MPI_SCENE_reef-tank-leap-frog reef-tank)
+foreach(scene dam-break reef-tank dam-break-delta-plus dam-break-conventional reef-tank-leap-frog)
   set(builtin ${scene})
   if(DEFINED MPI_SCENE_${scene})
     set(builtin ${MPI_SCENE_${scene}})

@@ -14,7 +14,9 @@
 //   settling and 0.06 s with the paddle live (500 steps), balanced slabs;
 // - the same dam break with scheme.name = "delta-plus": particle shifting
 //   (near walls and the free surface), Antuono's diffusion, whose density
-//   gradients cross slab boundaries through a halo refresh.
+//   gradients cross slab boundaries through a halo refresh;
+// - the reef tank with scheme.integrator = "leap-frog": one fused pass with
+//   the shift and Fourtakas' diffusion, half-step columns that migrate.
 //
 // Why bitwise is the right tolerance: a cell is wholly owned or wholly halo on
 // any rank, the cell sort orders each cell by global id, so every neighbour
@@ -137,7 +139,8 @@ TEST_P(Equivalence, SameParticlesDiagnosticsAndGaugesAsOneProcess) {
 
 std::vector<Case> cases() {
   std::vector<Case> v;
-  for (const char* scene : {"dam-break", "reef-tank", "dam-break-delta-plus", "dam-break-conventional"})
+  for (const char* scene :
+       {"dam-break", "reef-tank", "dam-break-delta-plus", "dam-break-conventional", "reef-tank-leap-frog"})
     for (int k = 1; k <= 4; ++k)
       for (int t = 1; t <= 2; ++t) v.push_back({scene, k, t});
   return v;

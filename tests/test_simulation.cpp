@@ -12,11 +12,14 @@ using namespace reefsph::testing;
 namespace {
 
 std::map<std::uint64_t, std::array<double, 5>> run_steps(const std::string& scheme, const std::string& loop,
-                                                         Threading th, int steps) {
+                                                         Threading th, int steps,
+                                                         const std::vector<std::string>& extra = {}) {
   // A coarse dam break (a/dp = 10, 200 particles) through the first 300
   // steps of its collapse, with Shepard smoothing every 20 steps.
-  const Scene sc = builtin(
-      "dam-break", {"particles.dp=0.0146", "scheme.name=" + scheme, "run.loop=" + loop, "scheme.shepard_interval=20"});
+  std::vector<std::string> sets{"particles.dp=0.0146", "scheme.name=" + scheme, "run.loop=" + loop,
+                                "scheme.shepard_interval=20"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  const Scene sc = builtin("dam-break", sets);
   SerialDomain dom;
   Simulation sim(sc, dom, th);
   for (int s = 0; s < steps; ++s) sim.step();
@@ -27,9 +30,9 @@ std::map<std::uint64_t, std::array<double, 5>> run_steps(const std::string& sche
   return out;
 }
 
-void compare(const std::string& scheme) {
-  const auto fast = run_steps(scheme, "cells", Threading::openmp, 300);
-  const auto ref = run_steps(scheme, "reference", Threading::serial, 300);
+void compare(const std::string& scheme, const std::vector<std::string>& extra = {}) {
+  const auto fast = run_steps(scheme, "cells", Threading::openmp, 300, extra);
+  const auto ref = run_steps(scheme, "reference", Threading::serial, 300, extra);
   ASSERT_EQ(fast.size(), ref.size());
   // The two loops add the same pair terms in different orders, so they
   // differ by rounding (1e-16 relative per step); 300 steps of a collapsing
@@ -46,6 +49,39 @@ void compare(const std::string& scheme) {
 
 TEST(Simulation, ImprovedFastLoopsEqualReference) { compare("improved"); }
 TEST(Simulation, ConventionalFastLoopsEqualReference) { compare("conventional"); }
+// Delta-plus with the leap-frog: one fused pass with the renormalisation
+// sums, the shift and the wall images, nothing recorded.
+TEST(Simulation, DeltaPlusLeapFrogFastLoopsEqualReference) { compare("delta-plus", {"scheme.integrator=leap-frog"}); }
+
+// The leap-frog's fused pass adds continuity, the diffusion and the
+// renormalisation sums to the same blocks of the same pairs as symplectic
+// Euler's force pass, each output in its own lanes: the first step's
+// accelerations (both at r^0, v^0, rho^0, wall images included) are
+// bitwise the force pass's. The densities are not: the leap-frog's
+// continuity sees v^0, symplectic Euler's v^1.
+TEST(Simulation, LeapFrogFusedPassGivesTheForcePassAccelerations) {
+  auto first_step = [](const std::string& integrator) {
+    const Scene sc = builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus",
+                                           "scheme.density_diffusion=fourtakas", "scheme.integrator=" + integrator});
+    SerialDomain dom;
+    Simulation sim(sc, dom, Threading::openmp);
+    sim.step();
+    std::map<std::uint64_t, std::array<double, 3>> out;
+    const auto& ps = sim.state().particles;
+    for (std::size_t i = 0; i < ps.owned(); ++i) out[ps.id()[i]] = {ps.acc(0)[i], ps.acc(1)[i], ps.rho()[i]};
+    return out;
+  };
+  const auto lf = first_step("leap-frog"), se = first_step("symplectic-euler");
+  ASSERT_EQ(lf.size(), se.size());
+  int rho_differs = 0;
+  for (const auto& [id, a] : lf) {
+    const auto& b = se.at(id);
+    ASSERT_EQ(a[0], b[0]) << "id " << id;
+    ASSERT_EQ(a[1], b[1]) << "id " << id;
+    rho_differs += a[2] != b[2] ? 1 : 0;
+  }
+  EXPECT_GT(rho_differs, 0);
+}
 
 TEST(Simulation, ThreadCountDoesNotChangeResults) {
   // Every particle sums its neighbours in (cell, id) order whatever the
@@ -94,7 +130,7 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
     sim.step();  // a step with the wall images of delta-plus's ghosts
     const auto& ps = sim.state().particles;
     using PS = ParticleSet<2>;
-    const bool leap_frog = sc.scheme.name == SchemeKind::conventional;
+    const bool leap_frog = sc.scheme.integrator == IntegratorKind::leap_frog;
     EXPECT_EQ(ps.in_use(PS::kVHalf), leap_frog);
     EXPECT_EQ(ps.packed_width(), leap_frog ? 11 : 8);  // carried columns and the id
     EXPECT_EQ(ps.work().size(), sc.scheme.shepard_interval > 0 ? ps.size() : 0u);
@@ -103,11 +139,20 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
     bytes = sim.memory_bytes();
     return ps.columns_in_use();
   };
-  std::size_t improved = 0, delta_plus = 0, corrected = 0, conventional = 0;
+  std::size_t improved = 0, delta_plus = 0, corrected = 0, conventional = 0, leap_frog = 0;
   EXPECT_EQ(columns({"scheme.name=improved"}, improved), 11);
   EXPECT_EQ(columns({"scheme.name=conventional"}, conventional), 13);
   EXPECT_EQ(columns({"scheme.name=delta-plus"}, delta_plus), 14);
   EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.gradient_correction=all"}, corrected), 17);
+  // Delta-plus with the leap-frog: its half-step columns, and no recorded
+  // pairs, which the estimate of a run's peak leaves out (2 bytes a pair).
+  EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.integrator=leap-frog"}, leap_frog), 17);
+  const double h = 2.0, pairs = 2.0 * pairs_per_particle(h);
+  const std::string kernel = "particles.h_over_dp=2";
+  EXPECT_LT(pair_and_image_bytes_per_particle(
+                builtin("dam-break", {"scheme.name=delta-plus", kernel, "scheme.integrator=leap-frog"})) +
+                pairs,
+            pair_and_image_bytes_per_particle(builtin("dam-break", {"scheme.name=delta-plus", kernel})) + 1.0);
   EXPECT_LT(improved, delta_plus);
   EXPECT_LT(delta_plus, corrected);
 }

@@ -36,6 +36,7 @@ class ImprovedScheme final : public Scheme {
                 RenormalisationSums<D>{1.0 / kernel_.W(s.particles.dp)}}},
         corrected_{{PressureCorrected<D>{}, std::get<1>(momentum_.terms)}},
         corrects_(s.scheme.gradient_correction != GradientCorrection::none),
+        leap_frog_(s.scheme.integrator == IntegratorKind::leap_frog),
         fuses_(s.scheme.regularises() && !corrects_),
         corrected_from_(corrected_from(s)),
         // The support's area in particle areas, pi (2h/dp)^2, is a little
@@ -44,19 +45,31 @@ class ImprovedScheme final : public Scheme {
         list_(static_cast<int>(std::ceil(3.14159265358979 * 4.0 * s.particles.h_over_dp * s.particles.h_over_dp))) {}
   const char* name() const override { return name_; }
   const char* kernel_name() const override { return "wendland-c2"; }
-  const char* integrator_name() const override { return SymplecticEuler::name; }
+  const char* integrator_name() const override { return leap_frog_ ? LeapFrog::name : SymplecticEuler::name; }
+  bool carries_half_step() const override { return leap_frog_; }
   double support() const override { return kernel_.support(); }
 
   void step(StepContext& ctx) override {
-    if (shepard_due(ctx)) shepard(ctx, kernel_);
+    if (shepard_due(ctx)) {
+      shepard(ctx, kernel_);
+      if (leap_frog_) {
+        auto rho = ctx.state.particles.rho(), rhoh = ctx.state.particles.rho_half();
+        for_owned(ctx, [&](std::size_t i) { rhoh[i] = rho[i]; });
+      }
+    }
     // Every pass of the step sees r^n: the wall images are found once.
     if (ctx.scene.walls.model == WallModel::ghosts && !ctx.walls.empty()) {
       const PS& ps = ctx.state.particles;
       images_.begin_step(ctx.walls, ctx.cells, field_view(ps), ps.owned(), ps.size(), ctx.threading);
       ctx.images = &images_;
     }
-    System sys{*this, ctx};
-    SymplecticEuler::step(sys, ctx.dt);
+    if (leap_frog_) {
+      LeapFrogSystem sys{*this, ctx, ctx.state.step == 0};
+      LeapFrog::step(sys, ctx.dt, sys.first);
+    } else {
+      System sys{*this, ctx};
+      SymplecticEuler::step(sys, ctx.dt);
+    }
     ctx.images = nullptr;
   }
 
@@ -150,6 +163,93 @@ class ImprovedScheme final : public Scheme {
     }
   };
 
+  /// The steps the leap-frog composes (integrators.hpp): eq. (5) and
+  /// continuity (9) with the scene's diffusion in one pass at r^n and the
+  /// estimates v^n, rho^n, with the renormalisation sums when the particles
+  /// shift. Nothing is recorded: no pass replays the pairs.
+  struct LeapFrogSystem {
+    ImprovedScheme& scheme;
+    StepContext& ctx;
+    bool first;  // the run's first step: v^{-1/2} is v^0 (start_half)
+    PS& ps = ctx.state.particles;
+    void rates() {
+      ForceStore force(ctx);
+      auto drho = ps.drho();
+      const auto& [pr, av] = scheme.momentum_.terms;
+      // The images take eq. (5) and continuity, not the diffusion (as the
+      // symplectic passes and the conventional scheme's fused pass do).
+      const TermList<D, PressureEnergyConsistent<D>, ArtificialViscosity<D>, Continuity<D>> imaged{{pr, av, {}}};
+      if (!ctx.scene.scheme.regularises()) {
+        auto store = [&](std::size_t a, const Accumulator<D>& acc) {
+          const Accumulator<D> all = with_ghosts(ctx, scheme.kernel_, imaged, a, acc);
+          force(a, all);
+          drho[a] = all.drho;
+        };
+        with_diffusion(
+            ctx, scheme.kernel_, [&](const auto& terms) { run_pass(ctx, scheme.kernel_, terms, store); }, pr, av,
+            Continuity<D>{});
+        return;
+      }
+      // The shift needs |v^{n+1/2}|, computed here as kick_half() will.
+      const Regulariser<WendlandC2<D>> reg(ctx, scheme.kernel_);
+      auto vx = first ? ps.v(0) : ps.v_half(0), vy = first ? ps.v(1) : ps.v_half(1);
+      auto ax = ps.acc(0), ay = ps.acc(1);
+      const double k = first ? 0.5 * ctx.dt : ctx.dt;
+      auto store = [&](std::size_t a, const Accumulator<D>& acc) {
+        const Accumulator<D> all = with_ghosts(ctx, scheme.kernel_, imaged, a, acc);
+        force(a, all);
+        drho[a] = all.drho;
+        const double ux = vx[a] + k * ax[a], uy = vy[a] + k * ay[a];
+        reg(a, acc, std::sqrt(ux * ux + uy * uy));
+      };
+      with_diffusion(
+          ctx, scheme.kernel_, [&](const auto& terms) { run_pass(ctx, scheme.kernel_, terms, store); }, pr, av,
+          std::get<2>(scheme.fused_.terms), Continuity<D>{});
+    }
+    void start_half() {
+      auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), rho = ps.rho(), rhoh = ps.rho_half();
+      for_owned(ctx, [&](std::size_t i) {
+        hx[i] = vx[i];
+        hy[i] = vy[i];
+        rhoh[i] = rho[i];
+      });
+    }
+    void kick_half(double k) {
+      auto hx = ps.v_half(0), hy = ps.v_half(1), rhoh = ps.rho_half(), ax = ps.acc(0), ay = ps.acc(1);
+      auto drho = ps.drho();
+      for_owned(ctx, [&](std::size_t i) {
+        hx[i] += k * ax[i];
+        hy[i] += k * ay[i];
+        rhoh[i] += k * drho[i];
+      });
+    }
+    void drift_half(double dt) {
+      auto x = ps.x(0), y = ps.x(1), hx = ps.v_half(0), hy = ps.v_half(1);
+      if (ctx.scene.scheme.shifting == ShiftingKind::none) {
+        for_owned(ctx, [&](std::size_t i) {
+          x[i] += dt * hx[i];
+          y[i] += dt * hy[i];
+        });
+        return;
+      }
+      auto sx = ps.shift(0), sy = ps.shift(1);
+      for_owned(ctx, [&](std::size_t i) {
+        x[i] += dt * hx[i] + sx[i];
+        y[i] += dt * hy[i] + sy[i];
+      });
+    }
+    void estimate(double h) {
+      auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), ax = ps.acc(0), ay = ps.acc(1);
+      auto rho = ps.rho(), rhoh = ps.rho_half(), drho = ps.drho();
+      for_owned(ctx, [&](std::size_t i) {
+        vx[i] = hx[i] + h * ax[i];
+        vy[i] = hy[i] + h * ay[i];
+        rho[i] = rhoh[i] + h * drho[i];
+      });
+      equation_of_state(ctx);
+    }
+  };
+
   /// The correction pass at r^n: each particle's blended corrected-gradient
   /// matrix (regularise.hpp), the identity below the corrected depth; the
   /// halo's matrices refreshed. Records the step's pairs into `list`.
@@ -187,6 +287,8 @@ class ImprovedScheme final : public Scheme {
   // Eq. (5) with the corrected kernel gradient, when the scene asks for it.
   TermList<D, PressureCorrected<D>, ArtificialViscosity<D>> corrected_;
   bool corrects_;
+  // scheme.integrator = "leap-frog": one fused pass a step (LeapFrogSystem).
+  bool leap_frog_;
   // Shifting or Antuono's diffusion without the gradient correction: the
   // force pass also takes the renormalisation sums.
   bool fuses_;

@@ -10,7 +10,9 @@
 ///
 /// "delta-plus" is the improved scheme with other defaults: no Shepard
 /// smoothing, Antuono's density diffusion and particle shifting
-/// (regularise.hpp), as in delta-plus SPH; not in the paper.
+/// (regularise.hpp), as in delta-plus SPH; not in the paper. Both also run
+/// with the leap-frog (scheme.integrator): one fused pass a step, no pairs
+/// recorded, Fourtakas' diffusion in place of Antuono's.
 /// Both use continuity (9), the equation of state (10), the time step (11),
 /// optional Shepard smoothing (12) and the wall layer (13).
 #pragma once

@@ -409,6 +409,18 @@ Scene read_scene(Config& cfg) {
                   "needs a symplectic scheme (\"improved\" or \"delta-plus\"), not "
                   "\"conventional\"");
   }
+  if (sc.scheme.integrator == IntegratorKind::leap_frog) {
+    // One fused pass a step: nothing can read what another pass of the same
+    // step computed (the neighbours' density gradients, the corrected matrices).
+    if (sc.scheme.name != SchemeKind::conventional && sc.scheme.density_diffusion == DiffusionKind::antuono)
+      scheme.fail("density_diffusion",
+                  "\"antuono\" needs integrator = \"symplectic-euler\" (its second pass reads the neighbours' "
+                  "density gradients); the leap-frog takes \"fourtakas\", \"molteni\" or \"none\"");
+    if (sc.scheme.name != SchemeKind::conventional && sc.scheme.gradient_correction != GradientCorrection::none)
+      scheme.fail("gradient_correction", "needs integrator = \"symplectic-euler\" (a correction pass comes first)");
+  } else if (sc.scheme.name == SchemeKind::conventional) {
+    scheme.fail("integrator", "the conventional scheme is the paper's leap-frog scheme: \"leap-frog\" only");
+  }
   if (sc.scheme.gradient_correction == GradientCorrection::surface && !(sc.scheme.gradient_correction_depth > 0.0))
     scheme.fail("gradient_correction_depth",
                 "must be > 0 with gradient_correction = \"surface\" (the depth below "

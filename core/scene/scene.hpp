@@ -76,6 +76,8 @@ struct ParticleParams {
 /// scheme.name: the paper's two schemes and the wave scheme built on the
 /// improved one (core/physics/scheme.hpp).
 enum class SchemeKind { improved, conventional, delta_plus };
+/// scheme.integrator (core/physics/integrators.hpp)
+enum class IntegratorKind { symplectic_euler, leap_frog };
 /// scheme.shepard_correction
 enum class ShepardCorrection { none, hydrostatic };
 /// scheme.density_diffusion
@@ -96,6 +98,20 @@ struct Choices<SchemeKind> {
                          "the improved scheme without Shepard smoothing, with delta-SPH density diffusion "
                          "(Antuono et al. 2010) and Fickian particle shifting (Lind et al. 2012) by default, "
                          "as in delta-plus SPH (Sun et al. 2017); not in the paper."}};
+};
+template <>
+struct Choices<IntegratorKind> {
+  static constexpr std::array list{
+      Choice<IntegratorKind>{IntegratorKind::symplectic_euler, "symplectic-euler",
+                             "the paper's sec. 2.2: forces at r^n, the velocity kick, then continuity with the "
+                             "new velocities, two pair passes a step (the second replays the first's recorded "
+                             "pairs)."},
+      Choice<IntegratorKind>{IntegratorKind::leap_frog, "leap-frog",
+                             "one pair pass a step for forces and continuity together, half-step velocity and "
+                             "density carried (SPHysics' leap-frog, the conventional scheme's): no pairs are "
+                             "recorded. With \"improved\" or \"delta-plus\" an option, not in the paper; it "
+                             "takes no \"antuono\" diffusion and no gradient correction, which need a pass "
+                             "before the one that uses them."}};
 };
 template <>
 struct Choices<ShepardCorrection> {
@@ -119,7 +135,7 @@ struct Choices<DiffusionKind> {
       Choice<DiffusionKind>{DiffusionKind::antuono, "antuono",
                             "the delta-SPH diffusion with the renormalised density gradient of Antuono et al. "
                             "(2010), zero on any linear density field (hydrostatics, cut kernels); symplectic "
-                            "schemes only; not in the paper."}};
+                            "Euler only; not in the paper."}};
 };
 template <>
 struct Choices<ShiftingKind> {
@@ -153,6 +169,7 @@ struct Choices<GradientCorrection> {
 /// [scheme]
 struct SchemeParams {
   SchemeKind name = SchemeKind::improved;
+  IntegratorKind integrator = IntegratorKind::symplectic_euler;
   long shepard_interval = 0;  // steps between Shepard smoothings, eq. (12); 0 = off
   ShepardCorrection shepard_correction = ShepardCorrection::none;
   double beta_av = 0.0;       // artificial viscosity beta_av, eq. (5)-(7)
@@ -167,6 +184,9 @@ struct SchemeParams {
   double shifting_max_over_dp = 0.0;     // cap of one step's shift, in dp
   GradientCorrection gradient_correction = GradientCorrection::none;
   double gradient_correction_depth = 0.0;  // m below the still-water level corrected by "surface"
+  /// Whether the step's passes replay recorded pairs (symplectic Euler's
+  /// continuity pass, neighbour_list.hpp).
+  bool records_pairs() const { return integrator == IntegratorKind::symplectic_euler; }
   /// Whether the step needs the renormalisation pass (regularise.hpp).
   bool regularises() const { return shifting != ShiftingKind::none || density_diffusion == DiffusionKind::antuono; }
   static const std::vector<Key<SchemeParams>>& keys();

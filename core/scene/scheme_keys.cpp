@@ -15,6 +15,15 @@ const std::vector<Key<SchemeParams>>& SchemeParams::keys() {
   using P = SchemeParams;
   static const std::vector<Key<P>> k{
       choice<P>("name", &P::name, SchemeKind::improved, "the scheme:"),
+      choice<P>("integrator", &P::integrator,
+                Default<IntegratorKind, P>::derived(
+                    "`\"leap-frog\"` (conventional), `\"symplectic-euler\"` (improved, delta-plus)",
+                    [](const P& p) {
+                      return p.name == SchemeKind::conventional ? IntegratorKind::leap_frog
+                                                                : IntegratorKind::symplectic_euler;
+                    }),
+                "the time integrator (core/physics/integrators.hpp); the conventional scheme takes only "
+                "\"leap-frog\":"),
       // Shepard smoothing: every 20 steps in the improved scheme (the
       // paper's sec. 2.2), off by default in the conventional one.
       integer<P>("shepard_interval", &P::shepard_interval,
@@ -30,11 +39,14 @@ const std::vector<Key<SchemeParams>>& SchemeParams::keys() {
                 "dynamic viscosity mu of Cleary's laminar term, eq. (8); conventional scheme only"),
       number<P>("xi", &P::xi, 4.96333, kNonNegative, "", "Cleary's xi, eq. (8); conventional scheme only"),
       choice<P>("density_diffusion", &P::density_diffusion,
-                Default<DiffusionKind, P>::derived("`\"antuono\"` (delta-plus), `\"none\"` (the paper's schemes)",
-                                                   [](const P& p) {
-                                                     return p.name == SchemeKind::delta_plus ? DiffusionKind::antuono
-                                                                                             : DiffusionKind::none;
-                                                   }),
+                Default<DiffusionKind, P>::derived(
+                    "`\"antuono\"` (delta-plus), `\"fourtakas\"` (delta-plus with the leap-frog), `\"none\"` "
+                    "(the paper's schemes)",
+                    [](const P& p) {
+                      if (p.name != SchemeKind::delta_plus) return DiffusionKind::none;
+                      return p.integrator == IntegratorKind::leap_frog ? DiffusionKind::fourtakas
+                                                                       : DiffusionKind::antuono;
+                    }),
                 "a diffusive term in the continuity equation:"),
       number<P>("diffusion_delta", &P::diffusion_delta, 0.1, Range::between(0.0, 1.0), "",
                 "delta of the density diffusion term"),
@@ -45,7 +57,7 @@ const std::vector<Key<SchemeParams>>& SchemeParams::keys() {
                                                                                             : ShiftingKind::none;
                                                   }),
                 "particle shifting, which keeps the particles evenly spread under shear (applied in the drift; "
-                "symplectic schemes only):"),
+                "the improved and delta-plus schemes only):"),
       number<P>("shifting_coefficient", &P::shifting_coefficient,
                 Default<double, P>::derived("`2` (lind), `4` (delta-plus)",
                                             [](const P& p) { return p.shifting == ShiftingKind::lind ? 2.0 : 4.0; }),
@@ -60,7 +72,7 @@ const std::vector<Key<SchemeParams>>& SchemeParams::keys() {
       number<P>("shifting_max_over_dp", &P::shifting_max_over_dp, 0.05, kPositive, "",
                 "largest shift of one step, in dp (a guard; the shift is about 1e-3 dp per step in a wave)"),
       choice<P>("gradient_correction", &P::gradient_correction, GradientCorrection::none,
-                "kernel gradient correction in the pressure term of eq. (5) and in continuity (9) (symplectic schemes "
+                "kernel gradient correction in the pressure term of eq. (5) and in continuity (9) (symplectic Euler "
                 "only; an experiment: in the H/dp = 8 standing wave it made the run unstable, perf/waves.md, and "
                 "delta-plus does not use it):"),
       number<P>("gradient_correction_depth", &P::gradient_correction_depth, 0.0, kNonNegative, "m",

@@ -75,7 +75,7 @@ double pair_and_image_bytes_per_particle(const Scene& sc) {
   double b = 0.0;
   // A pair's 2 bytes (neighbour_list.hpp; the rare rows with a neighbour
   // more than 32,767 indices away hold 4); a row's start, count and width.
-  if (sc.scheme.name != SchemeKind::conventional) b += 2.0 * pairs_per_particle(sc.particles.h_over_dp) + 13.0;
+  if (sc.scheme.records_pairs()) b += 2.0 * pairs_per_particle(sc.particles.h_over_dp) + 13.0;
   if (sc.walls.model == WallModel::ghosts) b += 25.0;
   return b;
 }
