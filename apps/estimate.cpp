@@ -62,6 +62,13 @@ std::optional<double> cost_per_particle_step(const nlohmann::json& cal, const st
 
 }  // namespace
 
+std::string rate_key(const Scene& s) {
+  std::string key = name_of(s.scheme.name);
+  if (s.scheme.name != SchemeKind::conventional && s.scheme.integrator == IntegratorKind::leap_frog)
+    key += "+leap-frog";
+  return key;
+}
+
 std::filesystem::path calibration_path() {
   if (const char* p = std::getenv("REEFSPH_CALIBRATION"); p && *p) return p;
   if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x)
@@ -81,12 +88,19 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
   cal["rates"] = nlohmann::json::array();
   std::vector<int> thread_counts{1};
   if (threads > 1) thread_counts.push_back(threads);
-  for (const char* scheme : {"improved", "conventional", "delta-plus"})
+  // Each scheme as it runs by default, and delta-plus with the leap-frog
+  // (rate_key names them).
+  const std::array<std::pair<const char*, const char*>, 4> schemes{
+      {{"improved", nullptr}, {"conventional", nullptr}, {"delta-plus", nullptr}, {"delta-plus", "leap-frog"}}};
+  for (const auto& [name, integrator] : schemes)
     for (const double h : {1.25, 2.5})
       for (const int t : thread_counts) {
-        Config cfg = open_scene("reef-tank", {std::string("scheme.name=") + scheme,
-                                              "particles.h_over_dp=" + std::to_string(h), "settle.time=0.01"});
+        std::vector<std::string> sets{std::string("scheme.name=") + name, "particles.h_over_dp=" + std::to_string(h),
+                                      "settle.time=0.01"};
+        if (integrator) sets.push_back(std::string("scheme.integrator=") + integrator);
+        Config cfg = open_scene("reef-tank", sets);
         const Scene sc = read_scene(cfg);
+        const std::string scheme = rate_key(sc);
         omp_set_num_threads(t);
         SerialDomain domain;
         Simulation sim(sc, domain, Threading::openmp);
@@ -194,7 +208,7 @@ Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::js
       19e6 + static_cast<double>(sim.memory_bytes()) + n * (10.0 + pair_and_image_bytes_per_particle(s));
   add("memory_bytes", static_cast<long>(bytes));
   add("threads", static_cast<long>(threads));
-  const std::string scheme = name_of(s.scheme.name);
+  const std::string scheme = rate_key(s);
   if (!calibration) {
     e.warnings.push_back("no calibration at " + calibration_path().string() +
                          ": `reefsph calibrate` measures this machine (a few minutes) so that check can predict the "

@@ -22,6 +22,11 @@ namespace reefsph {
 /// ~/.config/reefsph/calibration.json.
 std::filesystem::path calibration_path();
 
+/// The name a scheme's rates (calibration) and measured wave losses go by:
+/// scheme.name, with "+leap-frog" when the improved or delta-plus scheme
+/// runs with the leap-frog.
+std::string rate_key(const Scene& s);
+
 /// Measures particle-steps per second of each scheme at h = 1.5 dp and
 /// 2 dp on the reef-tank preview (about 18,000 particles; the median of
 /// three stretches of `steps` steps after ten warm-up steps), at 1 thread

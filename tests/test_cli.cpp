@@ -138,7 +138,8 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
   const auto cal = dir / "calibration.json";
   std::ofstream(cal) << R"({"date": "test", "cpu": "test", "rates": [
       {"scheme": "delta-plus", "h_over_dp": 1.5, "threads": 1, "particle_steps_per_second": 2.0e6},
-      {"scheme": "delta-plus", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 1.0e6}]})";
+      {"scheme": "delta-plus", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 1.0e6},
+      {"scheme": "delta-plus+leap-frog", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 4.0e6}]})";
   auto estimate = [&](const std::string& sets) {
     const Result r = run_env("REEFSPH_CALIBRATION=" + cal.string(), "check reef-tank --threads 1 " + sets);
     EXPECT_EQ(r.code, 0) << r.output;
@@ -172,6 +173,15 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
     const double ps = t["estimate"]["particle_steps"].value<double>().value();
     const double want = ps * (0.5e-6 + frac * 0.5e-6);
     EXPECT_NEAR(t["estimate"]["wall_seconds"].value<double>().value(), want, 1e-9 * want);
+  }
+  {
+    // Delta-plus with the leap-frog has rates of its own (calibrate measures
+    // both integrators); the improved scheme with it has none here.
+    auto [t, out] = estimate("--set scheme.integrator=leap-frog");
+    const double ps = t["estimate"]["particle_steps"].value<double>().value();
+    EXPECT_NEAR(t["estimate"]["wall_seconds"].value<double>().value(), ps * 0.25e-6, 1e-9 * ps * 0.25e-6);
+    auto [u, out2] = estimate("--set scheme.name=improved --set scheme.integrator=leap-frog");
+    EXPECT_NE(out2.find("no rate for improved+leap-frog"), std::string::npos) << out2;
   }
   {
     // The paper's improved scheme loses 10.1% per wavelength at this
