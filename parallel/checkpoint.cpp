@@ -22,7 +22,8 @@ using PS = ParticleSet<2>;
 // scheme (a reader of either skips what it does not need).
 constexpr const char* kFormat = "reefsph checkpoint 2";
 constexpr const char* kFormat1 = "reefsph checkpoint 1";
-constexpr const char* kColumns[] = {"x", "y", "vx", "vy", "rho", "p", "m", "vx_half", "vy_half", "rho_half"};
+constexpr const char* kColumns[] = {
+    "x", "y", "vx", "vy", "rho", "p", "m", "vx_half", "vy_half", "rho_half", "grad_rho_x_lagged", "grad_rho_y_lagged"};
 static_assert(std::size(kColumns) == PS::kNumCarried, "a name for every carried column");
 
 void write_scalar(hid_t where, const char* name, hid_t type, const void* value, std::size_t n = 1) {
@@ -59,8 +60,9 @@ Checkpoint read_one(const std::filesystem::path& path) {
     throw std::runtime_error("format '" + format + "': not a reefsph checkpoint this version reads (formats 1 and 2)");
   const auto id = read_all<std::uint64_t>(file.get(), "/particles/id", H5T_NATIVE_UINT64);
   PS& ps = ck.state.particles;
-  ColumnUse use;  // the half-step columns as the file has them; the step-local ones none
+  ColumnUse use;  // the optional carried columns as the file has them; the step-local ones none
   use.half_step = H5Lexists(file.get(), "/particles/vx_half", H5P_DEFAULT) > 0;
+  use.lagged_gradient = H5Lexists(file.get(), "/particles/grad_rho_x_lagged", H5P_DEFAULT) > 0;
   use.scratch = use.regularisation = use.correction = false;
   ps.use_columns(use);
   ps.resize(id.size());

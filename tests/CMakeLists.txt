@@ -205,7 +205,15 @@ add_test(NAME restart_conventional
                  "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:reefsph> resume '${MPI_RUNS}/dam-break-conventional/restart_conventional' --threads 1 --quiet"
                  ${MPI_LAUNCH} 2 --oversubscribe $<TARGET_FILE:reefsph> run dam-break ${MPI_SETS_dam-break-conventional}
                  --quiet --threads 1 --stop-after-steps 400 --out "${MPI_RUNS}/dam-break-conventional/restart_conventional")
-set_tests_properties(restart_settle restart_np2_np3 restart_conventional PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}"
+# The leap-frog with Antuono's diffusion carries the step before's density
+# gradient through the checkpoint too (stopped at step 150 of 300 on two
+# ranks, resumed on three).
+add_test(NAME restart_leap_frog
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/stop_and_resume.sh" exit4 "${MPI_RUNS}/reef-tank-leap-frog/restart_leap_frog"
+                 "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:reefsph> resume '${MPI_RUNS}/reef-tank-leap-frog/restart_leap_frog' --threads 1 --quiet"
+                 ${MPI_LAUNCH} 2 --oversubscribe $<TARGET_FILE:reefsph> run reef-tank ${MPI_SETS_reef-tank-leap-frog}
+                 --quiet --threads 1 --stop-after-steps 150 --out "${MPI_RUNS}/reef-tank-leap-frog/restart_leap_frog")
+set_tests_properties(restart_settle restart_np2_np3 restart_conventional restart_leap_frog PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}"
                                                                TIMEOUT ${timeout_300} PROCESSORS 3 LABELS mpi)
 set_tests_properties(restart_sigterm PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT ${timeout_300} PROCESSORS 2 LABELS mpi
                                                 ENVIRONMENT OMP_WAIT_POLICY=passive)

@@ -108,16 +108,15 @@ TEST(Config, ShiftingNeedsASymplecticScheme) {
 
 // scheme.integrator: the conventional scheme is the leap-frog's only; the
 // leap-frog's one pass a step cannot read what another pass of the step
-// computed, so Antuono's diffusion and the gradient correction need
-// symplectic Euler. Delta-plus with the leap-frog takes Fourtakas' diffusion
-// unless the scene names another.
+// computed, so the gradient correction needs symplectic Euler (Antuono's
+// diffusion reads the step before's gradients).
 TEST(Config, IntegratorChoices) {
   Config c = Config::from_string(kMinimal, "my.toml");
   c.set("scheme.name=delta-plus");
   c.set("scheme.integrator=leap-frog");
   const Scene s = read_scene(c);
   EXPECT_EQ(s.scheme.integrator, IntegratorKind::leap_frog);
-  EXPECT_EQ(s.scheme.density_diffusion, DiffusionKind::fourtakas);
+  EXPECT_EQ(s.scheme.density_diffusion, DiffusionKind::antuono);
   EXPECT_EQ(s.scheme.shifting, ShiftingKind::lind);
   EXPECT_FALSE(s.scheme.records_pairs());
   Config d = Config::from_string(kMinimal, "my.toml");
@@ -130,8 +129,9 @@ TEST(Config, IntegratorChoices) {
   std::string e = error_of(kMinimal, {"scheme.name=conventional", "scheme.integrator=symplectic-euler"});
   EXPECT_NE(e.find("scheme.integrator"), std::string::npos) << e;
   EXPECT_NE(e.find("symplectic-euler"), std::string::npos) << e;
-  e = error_of(kMinimal, {"scheme.name=delta-plus", "scheme.integrator=leap-frog", "scheme.density_diffusion=antuono"});
-  EXPECT_NE(e.find("scheme.density_diffusion"), std::string::npos) << e;
+  EXPECT_EQ(
+      error_of(kMinimal, {"scheme.name=improved", "scheme.integrator=leap-frog", "scheme.density_diffusion=antuono"}),
+      "");
   e = error_of(kMinimal, {"scheme.name=delta-plus", "scheme.integrator=leap-frog", "scheme.gradient_correction=all"});
   EXPECT_NE(e.find("scheme.gradient_correction"), std::string::npos) << e;
   e = error_of(kMinimal, {"scheme.integrator=verlet"});

@@ -158,8 +158,10 @@ INSTANTIATE_TEST_SUITE_P(Runs, Equivalence, ::testing::ValuesIn(cases()), [](con
 // checkpoint holds every carried column at full precision and the cell sort
 // restores the storage order from the particles alone, so nothing is
 // approximated; any difference is a lost or stale piece of state.
-// The reef tank's restarts, and the conventional scheme's (its leap-frog
-// carries half-step columns through the checkpoint) on the dam break.
+// The reef tank's restarts, the conventional scheme's (its leap-frog
+// carries half-step columns through the checkpoint) on the dam break, and
+// the reef tank's with delta-plus on the leap-frog (half-step columns and
+// the step before's density gradient).
 class Restart : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
 
 TEST_P(Restart, ResumedRunEqualsTheUninterruptedOne) {
@@ -178,7 +180,8 @@ INSTANTIATE_TEST_SUITE_P(Runs, Restart,
                                            std::pair{"reef-tank", "restart_np2_np3"},
                                            std::pair{"reef-tank", "restart_sigterm"},
                                            std::pair{"reef-tank", "restart_extend"},
-                                           std::pair{"dam-break-conventional", "restart_conventional"}),
+                                           std::pair{"dam-break-conventional", "restart_conventional"},
+                                           std::pair{"reef-tank-leap-frog", "restart_leap_frog"}),
                          [](const auto& param_info) { return param_info.param.second; });
 
 // balance.csv over both invocations of a resumed run: the rows the first

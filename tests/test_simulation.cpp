@@ -113,6 +113,45 @@ TEST(Simulation, DampingZoneActsOnlyInsideIt) {
   EXPECT_LT(ke_after({"damping.x_start=-1.0", "damping.x_end=-0.5", "damping.rate=200"}), 0.25 * free);
 }
 
+// Antuono's diffusion is zero on any linear density field; with the
+// leap-frog it reads the neighbours' gradients of the step before, and the
+// first step's from a pass of its own. On the still tank's hydrostatic
+// lattice (c0 = 8 m/s: a density slope of 0.15% per 0.1 m) the first step's
+// density rates within a support of the free surface, where the kernel is
+// cut, are then those without diffusion, to rounding; Molteni's form, which
+// is Antuono's with zero gradients, moves them by the cut slope's
+// diffusion (deeper down a full support sums a linear field to zero in
+// either form). Bound: a hundredth of Molteni's departure (measured: under
+// 1e-6 of it; without the first step's pass the two are equal).
+TEST(Simulation, LeapFrogAntuonoDiffusionVanishesOnHydrostatics) {
+  auto rates = [](const std::string& diffusion) {
+    const Scene sc = builtin("hydrostatic", {"scheme.name=delta-plus", "scheme.integrator=leap-frog",
+                                             "scheme.density_diffusion=" + diffusion, "particles.dp=0.0125",
+                                             "particles.h_over_dp=2.5", "fluid.c0=8", "scheme.shifting=none"});
+    const double H = sc.water[0].surface, L = 0.5, s = 2.0 * sc.h();
+    SerialDomain dom;
+    Simulation sim(sc, dom, Threading::serial);
+    sim.step();
+    std::map<std::uint64_t, double> out;
+    const auto& ps = sim.state().particles;
+    for (std::size_t i = 0; i < ps.owned(); ++i) {
+      const double x = ps.x(0)[i], y = ps.x(1)[i];
+      if (x > s && x < L - s && y > H - s) out[ps.id()[i]] = ps.drho()[i];
+    }
+    return out;
+  };
+  const auto none = rates("none"), antuono = rates("antuono"), molteni = rates("molteni");
+  ASSERT_GT(none.size(), 50u);
+  double off_antuono = 0.0, off_molteni = 0.0;
+  for (const auto& [id, d] : none) {
+    off_antuono = std::max(off_antuono, std::abs(antuono.at(id) - d));
+    off_molteni = std::max(off_molteni, std::abs(molteni.at(id) - d));
+  }
+  RecordProperty("antuono_over_molteni", std::to_string(off_antuono / off_molteni));
+  EXPECT_GT(off_molteni, 0.0);
+  EXPECT_LT(off_antuono, 0.01 * off_molteni);
+}
+
 TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
   // Always: the 7 pair inputs (x, v, rho, p, m) and the 3 rates (acc,
   // drho). The leap-frog (conventional scheme) carries its half-step
@@ -132,7 +171,8 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
     using PS = ParticleSet<2>;
     const bool leap_frog = sc.scheme.integrator == IntegratorKind::leap_frog;
     EXPECT_EQ(ps.in_use(PS::kVHalf), leap_frog);
-    EXPECT_EQ(ps.packed_width(), leap_frog ? 11 : 8);  // carried columns and the id
+    const bool lagged = leap_frog && sc.scheme.density_diffusion == DiffusionKind::antuono;
+    EXPECT_EQ(ps.packed_width(), (leap_frog ? 11 : 8) + (lagged ? 2 : 0));  // carried columns and the id
     EXPECT_EQ(ps.work().size(), sc.scheme.shepard_interval > 0 ? ps.size() : 0u);
     EXPECT_EQ(ps.grad_rho(0).size(), sc.scheme.regularises() ? ps.size() : 0u);
     EXPECT_EQ(ps.corr(0).size(), sc.scheme.gradient_correction != GradientCorrection::none ? ps.size() : 0u);
@@ -146,7 +186,8 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
   EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.gradient_correction=all"}, corrected), 17);
   // Delta-plus with the leap-frog: its half-step columns, and no recorded
   // pairs, which the estimate of a run's peak leaves out (2 bytes a pair).
-  EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.integrator=leap-frog"}, leap_frog), 17);
+  // With Antuono's diffusion it carries the step before's density gradient too (2).
+  EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.integrator=leap-frog"}, leap_frog), 19);
   const double h = 2.0, pairs = 2.0 * pairs_per_particle(h);
   const std::string kernel = "particles.h_over_dp=2";
   EXPECT_LT(pair_and_image_bytes_per_particle(

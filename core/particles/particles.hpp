@@ -11,7 +11,9 @@
 ///     order), sent with it to another rank or as a halo copy (pack()), and
 ///     written to checkpoints. The pair inputs (position, velocity, density,
 ///     pressure, mass) come first; the leap-frog's half-step velocity and
-///     density follow, and only the leap-frog carries them.
+///     density follow, and only the leap-frog carries them, then the
+///     density gradient of the step before, which the leap-frog's one pass
+///     reads for Antuono's diffusion.
 ///   - step-local, [kNumCarried, kNumColumns): written and then read within
 ///     one step, after the step's sort (rates, scratch, the regularisation
 ///     pass's results): neither permuted nor sent nor checkpointed.
@@ -36,10 +38,11 @@ namespace reefsph {
 
 /// Which of the optional columns a scheme uses (ParticleSet::use_columns).
 struct ColumnUse {
-  bool half_step = true;       // the leap-frog's half-step velocity and density (carried)
-  bool scratch = true;         // kWork: the Shepard filter's scratch
-  bool regularisation = true;  // the density gradient and the shift (particle regularisation)
-  bool correction = true;      // the corrected-gradient matrix (the gradient correction)
+  bool half_step = true;        // the leap-frog's half-step velocity and density (carried)
+  bool lagged_gradient = true;  // the leap-frog's density gradient of the step before (carried)
+  bool scratch = true;          // kWork: the Shepard filter's scratch
+  bool regularisation = true;   // the density gradient and the shift (particle regularisation)
+  bool correction = true;       // the corrected-gradient matrix (the gradient correction)
 };
 
 template <int D>
@@ -54,7 +57,8 @@ class ParticleSet {
     kM,                     // mass, kg (per unit depth in 2D)
     kVHalf,                 // leap-frog half-step velocity, m/s
     kRhoHalf = kVHalf + D,  // leap-frog half-step density, kg/m^3
-    kAcc,                   // acceleration, m/s^2 (step-local from here on)
+    kGradLag,               // the step before's renormalised density gradient, kg/m^4 (leap-frog, Antuono)
+    kAcc = kGradLag + D,    // acceleration, m/s^2 (step-local from here on)
     kDrho = kAcc + D,       // density rate, kg/m^3/s
     kWork,                  // scratch for passes that must not overwrite inputs
     kGradRho,               // renormalised density gradient, kg/m^4 (delta-SPH diffusion)
@@ -72,7 +76,8 @@ class ParticleSet {
     auto set = [&](int first, int last, bool u) {
       for (int c = first; c < last; ++c) in_use_[c] = u;
     };
-    set(kVHalf, kNumCarried, use.half_step);
+    set(kVHalf, kRhoHalf + 1, use.half_step);
+    set(kGradLag, kGradLag + D, use.lagged_gradient);
     set(kWork, kWork + 1, use.scratch);
     set(kGradRho, kShift + D, use.regularisation);
     set(kCorr, kNumColumns, use.correction);
@@ -133,10 +138,12 @@ class ParticleSet {
   std::span<double> m() { return col(kM); }
   std::span<const double> m() const { return col(kM); }
   std::span<double> drho() { return col(kDrho); }
+  std::span<const double> drho() const { return col(kDrho); }
   std::span<double> rho_half() { return col(kRhoHalf); }
   std::span<double> work() { return col(kWork); }
   std::span<const double> work() const { return col(kWork); }
   std::span<double> grad_rho(int d) { return col(kGradRho + d); }
+  std::span<double> grad_rho_lagged(int d) { return col(kGradLag + d); }
   std::span<const double> grad_rho(int d) const { return col(kGradRho + d); }
   std::span<double> shift(int d) { return col(kShift + d); }
   std::span<const double> shift(int d) const { return col(kShift + d); }
@@ -168,6 +175,12 @@ class ParticleSet {
     for (int c = 0; c < kNumCarried; ++c)
       if (in_use_[c]) cols_[c][to] = cols_[c][from];
     id_[to] = id_[from];
+  }
+
+  /// Exchange the contents of two columns in use (no copy).
+  void swap_columns(int a, int b) {
+    assert(in_use_[a] && in_use_[b]);
+    cols_[a].swap(cols_[b]);
   }
 
   /// Reorder every carried column: new[i] = old[perm[i]]. perm must be a

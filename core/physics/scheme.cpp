@@ -166,13 +166,45 @@ class ImprovedScheme final : public Scheme {
   /// The steps the leap-frog composes (integrators.hpp): eq. (5) and
   /// continuity (9) with the scene's diffusion in one pass at r^n and the
   /// estimates v^n, rho^n, with the renormalisation sums when the particles
-  /// shift. Nothing is recorded: no pass replays the pairs.
+  /// shift or Antuono's diffusion needs the density gradient. Nothing is
+  /// recorded: no pass replays the pairs. Antuono's diffusion reads the
+  /// neighbours' gradients of the step before (a carried column).
   struct LeapFrogSystem {
     ImprovedScheme& scheme;
     StepContext& ctx;
     bool first;  // the run's first step: v^{-1/2} is v^0 (start_half)
     PS& ps = ctx.state.particles;
+    /// One pass of `terms` over the cell lists (or the reference loop), the
+    /// neighbours' density gradients read from the step before's.
+    template <class Terms, class Store>
+    void pass(const Terms& terms, Store&& store) {
+      FieldView<D> f = field_view(ps);
+      if (lagged())
+        for (int d = 0; d < D; ++d) f.grho[d] = ps.grad_rho_lagged(d).data();
+      if (ctx.reference_loop)
+        reference_pair_loop<D>(ps.owned(), ps.size(), f, scheme.kernel_, terms, store);
+      else
+        pair_loop<D>(ctx.cells, f, scheme.kernel_, terms, store, ctx.threading);
+    }
+    /// Antuono's diffusion reads the gradients of the step before (the pass
+    /// that computes this step's is the one that uses them).
+    bool lagged() const { return ctx.scene.scheme.density_diffusion == DiffusionKind::antuono; }
+    /// The run's first step has no step before: its gradients from a pass
+    /// of the renormalisation sums at r^0 (as the Regulariser takes them).
+    void prime_gradient() {
+      const TermList<D, RenormalisationSums<D>> terms{
+          {RenormalisationSums<D>{1.0 / scheme.kernel_.W(ctx.scene.particles.dp)}}};
+      auto gx = ps.grad_rho_lagged(0), gy = ps.grad_rho_lagged(1);
+      run_pass(ctx, scheme.kernel_, terms, [&](std::size_t a, const Accumulator<D>& acc) {
+        const Vec2 g = density_gradient(acc, renormalise(acc.M));
+        gx[a] = g.x();
+        gy[a] = g.y();
+      });
+      static constexpr std::array<int, 2> cols{PS::kGradLag, PS::kGradLag + 1};
+      ctx.domain.refresh_halo(ps, cols);
+    }
     void rates() {
+      if (lagged() && first) prime_gradient();
       ForceStore force(ctx);
       auto drho = ps.drho();
       const auto& [pr, av] = scheme.momentum_.terms;
@@ -186,8 +218,7 @@ class ImprovedScheme final : public Scheme {
           drho[a] = all.drho;
         };
         with_diffusion(
-            ctx, scheme.kernel_, [&](const auto& terms) { run_pass(ctx, scheme.kernel_, terms, store); }, pr, av,
-            Continuity<D>{});
+            ctx, scheme.kernel_, [&](const auto& terms) { pass(terms, store); }, pr, av, Continuity<D>{});
         return;
       }
       // The shift needs |v^{n+1/2}|, computed here as kick_half() will.
@@ -203,8 +234,12 @@ class ImprovedScheme final : public Scheme {
         reg(a, acc, std::sqrt(ux * ux + uy * uy));
       };
       with_diffusion(
-          ctx, scheme.kernel_, [&](const auto& terms) { run_pass(ctx, scheme.kernel_, terms, store); }, pr, av,
-          std::get<2>(scheme.fused_.terms), Continuity<D>{});
+          ctx, scheme.kernel_, [&](const auto& terms) { pass(terms, store); }, pr, av, std::get<2>(scheme.fused_.terms),
+          Continuity<D>{});
+      // This step's gradients (the Regulariser's) are the next step's lagged
+      // ones; the halo's come with the next step's halo of carried columns.
+      if (lagged())
+        for (int d = 0; d < D; ++d) ps.swap_columns(PS::kGradRho + d, PS::kGradLag + d);
     }
     void start_half() {
       auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), rho = ps.rho(), rhoh = ps.rho_half();

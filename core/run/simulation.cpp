@@ -30,6 +30,7 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
     state_.particles = fill_water(scene_, walls_, &warnings_);
   ColumnUse use;
   use.half_step = scheme_->carries_half_step();
+  use.lagged_gradient = scheme_->carries_half_step() && scene_.scheme.density_diffusion == DiffusionKind::antuono;
   use.scratch = scene_.scheme.shepard_interval > 0;
   use.regularisation = scene_.scheme.regularises();
   use.correction = scene_.scheme.gradient_correction != GradientCorrection::none;
@@ -38,6 +39,10 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
   // carried column the scheme needs is there.
   if (restored && use.half_step && !state_.particles.in_use(ParticleSet<2>::kVHalf))
     throw std::runtime_error("the checkpoint holds no half-step columns, which the leap-frog needs");
+  if (restored && use.lagged_gradient && !state_.particles.in_use(ParticleSet<2>::kGradLag))
+    throw std::runtime_error(
+        "the checkpoint holds no lagged density gradient, which the leap-frog with Antuono's "
+        "diffusion needs");
   state_.particles.use_columns(use);
   if (state_.particles.size() == 0)
     throw InputError(scene_.source + ": water: the [[water]] regions hold no lattice point at dp = " +

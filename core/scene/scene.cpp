@@ -396,26 +396,24 @@ Scene read_scene(Config& cfg) {
   Section particles = root.table("particles");
   read_keys(particles, sc.particles, ParticleParams::keys());
   if (sc.scheme.name == SchemeKind::conventional) {
-    // The renormalisation pass and the shift ride on symplectic Euler's two
-    // passes at r^n (regularise.hpp); the leap-frog has one fused pass.
+    // The renormalisation sums and the shift are the improved scheme's passes
+    // (regularise.hpp), with either integrator; the conventional scheme's
+    // fused pass has none of them.
     if (sc.scheme.shifting != ShiftingKind::none)
-      scheme.fail("shifting", "needs a symplectic scheme (\"improved\" or \"delta-plus\"), not \"conventional\"");
+      scheme.fail("shifting", "needs the improved or delta-plus scheme, not \"conventional\"");
     if (sc.scheme.density_diffusion == DiffusionKind::antuono)
       scheme.fail("density_diffusion",
-                  "\"antuono\" needs a symplectic scheme (\"improved\" or \"delta-plus\"); \"conventional\" takes "
+                  "\"antuono\" needs the improved or delta-plus scheme; \"conventional\" takes "
                   "\"molteni\" or \"fourtakas\"");
     if (sc.scheme.gradient_correction != GradientCorrection::none)
       scheme.fail("gradient_correction",
-                  "needs a symplectic scheme (\"improved\" or \"delta-plus\"), not "
+                  "needs the improved or delta-plus scheme, not "
                   "\"conventional\"");
   }
   if (sc.scheme.integrator == IntegratorKind::leap_frog) {
     // One fused pass a step: nothing can read what another pass of the same
-    // step computed (the neighbours' density gradients, the corrected matrices).
-    if (sc.scheme.name != SchemeKind::conventional && sc.scheme.density_diffusion == DiffusionKind::antuono)
-      scheme.fail("density_diffusion",
-                  "\"antuono\" needs integrator = \"symplectic-euler\" (its second pass reads the neighbours' "
-                  "density gradients); the leap-frog takes \"fourtakas\", \"molteni\" or \"none\"");
+    // step computed (Antuono's diffusion reads the gradients of the step
+    // before; the corrected matrices have no such stand-in).
     if (sc.scheme.name != SchemeKind::conventional && sc.scheme.gradient_correction != GradientCorrection::none)
       scheme.fail("gradient_correction", "needs integrator = \"symplectic-euler\" (a correction pass comes first)");
   } else if (sc.scheme.name == SchemeKind::conventional) {

@@ -109,9 +109,10 @@ struct Choices<IntegratorKind> {
       Choice<IntegratorKind>{IntegratorKind::leap_frog, "leap-frog",
                              "one pair pass a step for forces and continuity together, half-step velocity and "
                              "density carried (SPHysics' leap-frog, the conventional scheme's): no pairs are "
-                             "recorded. With \"improved\" or \"delta-plus\" an option, not in the paper; it "
-                             "takes no \"antuono\" diffusion and no gradient correction, which need a pass "
-                             "before the one that uses them."}};
+                             "recorded. With \"improved\" or \"delta-plus\" an option, not in the paper: "
+                             "Antuono's diffusion then reads the neighbours' density gradients of the step "
+                             "before (carried with the particles), and the gradient correction, which needs a "
+                             "pass before the one that uses it, is not available."}};
 };
 template <>
 struct Choices<ShepardCorrection> {
@@ -134,8 +135,8 @@ struct Choices<DiffusionKind> {
                             "r_ba / r^2; not in the paper."},
       Choice<DiffusionKind>{DiffusionKind::antuono, "antuono",
                             "the delta-SPH diffusion with the renormalised density gradient of Antuono et al. "
-                            "(2010), zero on any linear density field (hydrostatics, cut kernels); symplectic "
-                            "Euler only; not in the paper."}};
+                            "(2010), zero on any linear density field (hydrostatics, cut kernels); not in the "
+                            "paper."}};
 };
 template <>
 struct Choices<ShiftingKind> {

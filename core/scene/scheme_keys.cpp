@@ -39,14 +39,11 @@ const std::vector<Key<SchemeParams>>& SchemeParams::keys() {
                 "dynamic viscosity mu of Cleary's laminar term, eq. (8); conventional scheme only"),
       number<P>("xi", &P::xi, 4.96333, kNonNegative, "", "Cleary's xi, eq. (8); conventional scheme only"),
       choice<P>("density_diffusion", &P::density_diffusion,
-                Default<DiffusionKind, P>::derived(
-                    "`\"antuono\"` (delta-plus), `\"fourtakas\"` (delta-plus with the leap-frog), `\"none\"` "
-                    "(the paper's schemes)",
-                    [](const P& p) {
-                      if (p.name != SchemeKind::delta_plus) return DiffusionKind::none;
-                      return p.integrator == IntegratorKind::leap_frog ? DiffusionKind::fourtakas
-                                                                       : DiffusionKind::antuono;
-                    }),
+                Default<DiffusionKind, P>::derived("`\"antuono\"` (delta-plus), `\"none\"` (the paper's schemes)",
+                                                   [](const P& p) {
+                                                     return p.name == SchemeKind::delta_plus ? DiffusionKind::antuono
+                                                                                             : DiffusionKind::none;
+                                                   }),
                 "a diffusive term in the continuity equation:"),
       number<P>("diffusion_delta", &P::diffusion_delta, 0.1, Range::between(0.0, 1.0), "",
                 "delta of the density diffusion term"),

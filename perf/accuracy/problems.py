@@ -208,14 +208,19 @@ PROBLEMS = {
                          ["scheme.name=delta-plus", "particles.h_over_dp=2.5", "fluid.c0=18.8",
                           f"time.dt_factor={f}", "particles.mass=initial-density", "time.end=8.5"])
                         for f in (0.3, 0.35, 0.4)],
-            # scheme.integrator = "leap-frog" (one pair pass a step, Fourtakas'
-            # diffusion) at the "mass" sweep's settings, and symplectic Euler
-            # with Fourtakas' diffusion: which of the two moves the loss.
-            "leap-frog": [(f"delta-plus {i} {d} c0=18.8 10 periods",
-                           ["scheme.name=delta-plus", f"scheme.integrator={i}", f"scheme.density_diffusion={d}",
+            # scheme.integrator = "leap-frog" (one pair pass a step; Antuono's
+            # diffusion with the step before's gradients) at the "mass"
+            # sweep's settings; "leap-frog-fourtakas": the leap-frog and
+            # symplectic Euler with Fourtakas' diffusion instead.
+            "leap-frog": [("delta-plus leap-frog antuono c0=18.8 10 periods",
+                           ["scheme.name=delta-plus", "scheme.integrator=leap-frog", "scheme.density_diffusion=antuono",
                             "particles.h_over_dp=2.5", "fluid.c0=18.8", "time.dt_factor=0.2",
-                            "particles.mass=initial-density", "time.end=8.5"])
-                          for i, d in (("leap-frog", "fourtakas"), ("symplectic-euler", "fourtakas"))],
+                            "particles.mass=initial-density", "time.end=8.5"])],
+            "leap-frog-fourtakas": [(f"delta-plus {i} {d} c0=18.8 10 periods",
+                                     ["scheme.name=delta-plus", f"scheme.integrator={i}", f"scheme.density_diffusion={d}",
+                                      "particles.h_over_dp=2.5", "fluid.c0=18.8", "time.dt_factor=0.2",
+                                      "particles.mass=initial-density", "time.end=8.5"])
+                                    for i, d in (("leap-frog", "fourtakas"), ("symplectic-euler", "fourtakas"))],
             # Delta-SPH's diffusion (delta h c0) at the scene's c0 = 12 m/s:
             # is it what the lower sound speed takes away?
             "diffusion": [(f"delta-plus delta={d}", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
@@ -255,10 +260,12 @@ PROBLEMS = {
             "dt": [(f"delta-plus dt_factor={f}", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
                                                   "particles.dp=0.0077777", f"time.dt_factor={f}"])
                    for f in (0.3, 0.4)],
-            # scheme.integrator = "leap-frog" as the scene has delta-plus (h =
-            # 2.5 dp, c0 = 12, initial-density masses; 0.535% per wavelength
-            # with symplectic Euler), and at the reef tank's h = 2 dp.
+            # scheme.integrator = "leap-frog" (Antuono's diffusion with the step
+            # before's gradients) as the scene has delta-plus (h = 2.5 dp, c0 =
+            # 12, initial-density masses; 0.535% per wavelength with
+            # symplectic Euler), and at the reef tank's h = 2 dp.
             "leap-frog": [(f"delta-plus leap-frog h={h}dp", ["scheme.name=delta-plus", "scheme.integrator=leap-frog",
+                                                             "scheme.density_diffusion=antuono",
                                                              f"particles.h_over_dp={h}", "particles.dp=0.0077777"])
                           for h in (2.5, 2.0)],
             # The paper's scheme on the same flume: its own h = 1.25 dp and the
@@ -303,11 +310,19 @@ PROBLEMS = {
             "defaults": [("delta-plus defaults 60 s", ["scheme.name=delta-plus", "particles.dp=0.0125",
                                                        "particles.h_over_dp=2.5", "fluid.c0=auto",
                                                        "time.dt_factor=0.2", "time.end=60"])],
-            # scheme.integrator = "leap-frog" (Fourtakas' diffusion) for a
-            # minute at the still tank's c0 of the "mass" study, 15 sqrt(g D).
-            "leap-frog": [("delta-plus leap-frog 60 s", ["scheme.name=delta-plus", "scheme.integrator=leap-frog",
-                                                         "particles.dp=0.0125", "particles.h_over_dp=2.5",
-                                                         "fluid.c0=23.5", "time.dt_factor=0.2", "time.end=60"])],
+            # scheme.integrator = "leap-frog" for a minute at the still tank's
+            # c0 of the "mass" study, 15 sqrt(g D): Antuono's diffusion with
+            # the step before's gradients; "leap-frog-fourtakas": Fourtakas'
+            # diffusion with either integrator.
+            "leap-frog": [("delta-plus leap-frog antuono 60 s",
+                           ["scheme.name=delta-plus", "scheme.integrator=leap-frog", "scheme.density_diffusion=antuono",
+                            "particles.dp=0.0125", "particles.h_over_dp=2.5", "fluid.c0=23.5", "time.dt_factor=0.2",
+                            "time.end=60"])],
+            "leap-frog-fourtakas": [(f"delta-plus {i} fourtakas 60 s",
+                                     ["scheme.name=delta-plus", f"scheme.integrator={i}",
+                                      "scheme.density_diffusion=fourtakas", "particles.dp=0.0125",
+                                      "particles.h_over_dp=2.5", "fluid.c0=23.5", "time.dt_factor=0.2", "time.end=60"])
+                                    for i in ("leap-frog", "symplectic-euler")],
             # Which of the three defaults moves the pressure (20 s).
             "defaults-parts": [
                 ("delta-plus h=2.5dp c0=50", ["scheme.name=delta-plus", "particles.dp=0.0125", "particles.h_over_dp=2.5",
