@@ -92,6 +92,12 @@ def one_run(a, problem, scheme, key, value):
     return ok, err, row
 
 
+def beyond(first_bad, what):
+    """What the search found past its limit: the first value that failed, or
+    that the whole ladder passed (the limit is then only a bound)."""
+    return "the whole ladder passed: a bound, not the limit" if first_bad is None else f"{first_bad} {what}"
+
+
 def search(a, problem, scheme, key, ladder, good, tol, write):
     """Walk the ladder until good(ok, err) turns false, then bisect between
     the last good and the first bad value to within tol (relative)."""
@@ -145,18 +151,18 @@ def main():
             if "dt" in a.what:
                 lo, hi = search(a, a.problem, scheme, "time.dt_factor", DT_LADDER, lambda ok, e: ok, 0.05, write)
                 write({"problem": a.problem, "scheme": scheme, "parameter": "time.dt_factor", "value": lo,
-                       "outcome": "limit", "detail": f"largest surviving factor; {hi} failed"})
+                       "outcome": "limit", "detail": f"largest surviving factor; {beyond(hi, 'failed')}"})
             if "c0" in a.what:
                 lo, hi = search(a, a.problem, scheme, "fluid.c0", C0_LADDER,
                                 lambda ok, e: ok and e <= DENSITY_BOUND, 0.05, write)
                 write({"problem": a.problem, "scheme": scheme, "parameter": "fluid.c0", "value": lo,
-                       "outcome": "limit", "detail": f"smallest c0 within 1% density error; {hi} was not"})
+                       "outcome": "limit", "detail": f"smallest c0 within 1% density error; {beyond(hi, 'was not')}"})
             if "height" in a.what:
                 lo, hi = search(a, a.problem, scheme, "wave.height", HEIGHT_LADDER, lambda ok, e: ok, 0.05, write)
                 L = wavelength(a, scheme)
                 write({"problem": a.problem, "scheme": scheme, "parameter": "wave.height", "value": lo,
                        "outcome": "limit", "detail": f"largest height that runs through, H/L = {lo / L:.4f}"
-                       f" (L = {L:.3f} m); {hi} failed" if lo else f"{hi} failed"})
+                       f" (L = {L:.3f} m); {beyond(hi, 'failed')}" if lo else f"{hi} failed"})
     summarise(a.csv)
     return 0
 
