@@ -146,21 +146,7 @@ class ImprovedScheme final : public Scheme {
       for_owned(ctx, [&](std::size_t i) { rho[i] += dt * drho[i]; });
       equation_of_state(ctx);
     }
-    void drift(double dt) {
-      auto x = ps.x(0), y = ps.x(1), vx = ps.v(0), vy = ps.v(1);
-      if (ctx.scene.scheme.shifting == ShiftingKind::none) {
-        for_owned(ctx, [&](std::size_t i) {
-          x[i] += dt * vx[i];
-          y[i] += dt * vy[i];
-        });
-        return;
-      }
-      auto sx = ps.shift(0), sy = ps.shift(1);
-      for_owned(ctx, [&](std::size_t i) {
-        x[i] += dt * vx[i] + sx[i];
-        y[i] += dt * vy[i] + sy[i];
-      });
-    }
+    void drift(double dt) { drift_by(ctx, dt, ps.v(0), ps.v(1)); }
   };
 
   /// The steps the leap-frog composes (integrators.hpp): eq. (5) and
@@ -241,48 +227,10 @@ class ImprovedScheme final : public Scheme {
       if (lagged())
         for (int d = 0; d < D; ++d) ps.swap_columns(PS::kGradRho + d, PS::kGradLag + d);
     }
-    void start_half() {
-      auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), rho = ps.rho(), rhoh = ps.rho_half();
-      for_owned(ctx, [&](std::size_t i) {
-        hx[i] = vx[i];
-        hy[i] = vy[i];
-        rhoh[i] = rho[i];
-      });
-    }
-    void kick_half(double k) {
-      auto hx = ps.v_half(0), hy = ps.v_half(1), rhoh = ps.rho_half(), ax = ps.acc(0), ay = ps.acc(1);
-      auto drho = ps.drho();
-      for_owned(ctx, [&](std::size_t i) {
-        hx[i] += k * ax[i];
-        hy[i] += k * ay[i];
-        rhoh[i] += k * drho[i];
-      });
-    }
-    void drift_half(double dt) {
-      auto x = ps.x(0), y = ps.x(1), hx = ps.v_half(0), hy = ps.v_half(1);
-      if (ctx.scene.scheme.shifting == ShiftingKind::none) {
-        for_owned(ctx, [&](std::size_t i) {
-          x[i] += dt * hx[i];
-          y[i] += dt * hy[i];
-        });
-        return;
-      }
-      auto sx = ps.shift(0), sy = ps.shift(1);
-      for_owned(ctx, [&](std::size_t i) {
-        x[i] += dt * hx[i] + sx[i];
-        y[i] += dt * hy[i] + sy[i];
-      });
-    }
-    void estimate(double h) {
-      auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), ax = ps.acc(0), ay = ps.acc(1);
-      auto rho = ps.rho(), rhoh = ps.rho_half(), drho = ps.drho();
-      for_owned(ctx, [&](std::size_t i) {
-        vx[i] = hx[i] + h * ax[i];
-        vy[i] = hy[i] + h * ay[i];
-        rho[i] = rhoh[i] + h * drho[i];
-      });
-      equation_of_state(ctx);
-    }
+    void start_half() { LeapFrogSteps{ctx}.start_half(); }
+    void kick_half(double k) { LeapFrogSteps{ctx}.kick_half(k); }
+    void drift_half(double dt) { LeapFrogSteps{ctx}.drift_half(dt); }
+    void estimate(double h) { LeapFrogSteps{ctx}.estimate(h); }
   };
 
   /// The correction pass at r^n: each particle's blended corrected-gradient

@@ -278,6 +278,62 @@ void regularise(StepContext& ctx, const Kernel& k, const NeighbourList<D>* list)
   refresh_gradient_halo(ctx);
 }
 
+/// Drift: r += dt u, plus this step's shift when the scene shifts the
+/// particles (u: v^{n+1} for symplectic Euler, v^{n+1/2} for the leap-frog).
+inline void drift_by(StepContext& ctx, double dt, std::span<const double> ux, std::span<const double> uy) {
+  PS& ps = ctx.state.particles;
+  auto x = ps.x(0), y = ps.x(1);
+  if (ctx.scene.scheme.shifting == ShiftingKind::none) {
+    for_owned(ctx, [&](std::size_t i) {
+      x[i] += dt * ux[i];
+      y[i] += dt * uy[i];
+    });
+    return;
+  }
+  auto sx = ps.shift(0), sy = ps.shift(1);
+  for_owned(ctx, [&](std::size_t i) {
+    x[i] += dt * ux[i] + sx[i];
+    y[i] += dt * uy[i] + sy[i];
+  });
+}
+
+/// The leap-frog's steps on the particle columns (integrators.hpp), shared
+/// by the schemes that run it; their rate pass is their own.
+struct LeapFrogSteps {
+  StepContext& ctx;
+  PS& ps = ctx.state.particles;
+  /// v^{-1/2} := v^0, rho^{-1/2} := rho^0.
+  void start_half() {
+    auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), rho = ps.rho(), rhoh = ps.rho_half();
+    for_owned(ctx, [&](std::size_t i) {
+      hx[i] = vx[i];
+      hy[i] = vy[i];
+      rhoh[i] = rho[i];
+    });
+  }
+  void kick_half(double k) {
+    auto hx = ps.v_half(0), hy = ps.v_half(1), rhoh = ps.rho_half(), ax = ps.acc(0), ay = ps.acc(1);
+    auto drho = ps.drho();
+    for_owned(ctx, [&](std::size_t i) {
+      hx[i] += k * ax[i];
+      hy[i] += k * ay[i];
+      rhoh[i] += k * drho[i];
+    });
+  }
+  void drift_half(double dt) { drift_by(ctx, dt, ps.v_half(0), ps.v_half(1)); }
+  /// v^{n+1} = v^{n+1/2} + h F^n, likewise rho; then the equation of state.
+  void estimate(double h) {
+    auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), ax = ps.acc(0), ay = ps.acc(1);
+    auto rho = ps.rho(), rhoh = ps.rho_half(), drho = ps.drho();
+    for_owned(ctx, [&](std::size_t i) {
+      vx[i] = hx[i] + h * ax[i];
+      vy[i] = hy[i] + h * ay[i];
+      rho[i] = rhoh[i] + h * drho[i];
+    });
+    equation_of_state(ctx);
+  }
+};
+
 /// The conventional scheme (conventional_scheme.cpp).
 std::unique_ptr<Scheme> make_conventional(const Scene& s);
 
