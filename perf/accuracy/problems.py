@@ -263,11 +263,15 @@ PROBLEMS = {
             # scheme.integrator = "leap-frog" (Antuono's diffusion with the step
             # before's gradients) as the scene has delta-plus (h = 2.5 dp, c0 =
             # 12, initial-density masses; 0.535% per wavelength with
-            # symplectic Euler), and at the reef tank's h = 2 dp.
-            "leap-frog": [(f"delta-plus leap-frog h={h}dp", ["scheme.name=delta-plus", "scheme.integrator=leap-frog",
-                                                             "scheme.density_diffusion=antuono",
-                                                             f"particles.h_over_dp={h}", "particles.dp=0.0077777"])
-                          for h in (2.5, 2.0)],
+            # symplectic Euler), and at the reef tank's h = 2 dp with c0 = 8 as
+            # in the "mass" sweep's 1.54%.
+            "leap-frog": [("delta-plus leap-frog h=2.5dp", ["scheme.name=delta-plus", "scheme.integrator=leap-frog",
+                                                            "scheme.density_diffusion=antuono", "particles.h_over_dp=2.5",
+                                                            "particles.dp=0.0077777"]),
+                          ("delta-plus leap-frog c0=8 h=2.0dp", ["scheme.name=delta-plus", "scheme.integrator=leap-frog",
+                                                                 "scheme.density_diffusion=antuono",
+                                                                 "particles.h_over_dp=2.0", "particles.dp=0.0077777",
+                                                                 "fluid.c0=8"])],
             # The paper's scheme on the same flume: its own h = 1.25 dp and the
             # reef tank's former 1.5 dp at H/dp = 5.1 (the scene's c0 = 12),
             # and 1.5 dp at H/dp = 10 (c0 = 8 as "fine"; 1.1e10 particle-steps).
