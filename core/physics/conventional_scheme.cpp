@@ -29,8 +29,7 @@ class ConventionalScheme final : public Scheme {
     PS& ps = ctx.state.particles;
     if (shepard_due(ctx)) {
       shepard(ctx, kernel_);
-      auto rho = ps.rho(), rhoh = ps.rho_half();
-      for_owned(ctx, [&](std::size_t i) { rhoh[i] = rho[i]; });
+      LeapFrogSteps{ctx}.reset_half_density();
     }
     System sys{*this, ctx};
     LeapFrog::step(sys, ctx.dt, ctx.state.step == 0);

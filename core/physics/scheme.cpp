@@ -52,10 +52,7 @@ class ImprovedScheme final : public Scheme {
   void step(StepContext& ctx) override {
     if (shepard_due(ctx)) {
       shepard(ctx, kernel_);
-      if (leap_frog_) {
-        auto rho = ctx.state.particles.rho(), rhoh = ctx.state.particles.rho_half();
-        for_owned(ctx, [&](std::size_t i) { rhoh[i] = rho[i]; });
-      }
+      if (leap_frog_) LeapFrogSteps{ctx}.reset_half_density();
     }
     // Every pass of the step sees r^n: the wall images are found once.
     if (ctx.scene.walls.model == WallModel::ghosts && !ctx.walls.empty()) {
@@ -160,21 +157,18 @@ class ImprovedScheme final : public Scheme {
     StepContext& ctx;
     bool first;  // the run's first step: v^{-1/2} is v^0 (start_half)
     PS& ps = ctx.state.particles;
-    /// One pass of `terms` over the cell lists (or the reference loop), the
-    /// neighbours' density gradients read from the step before's.
+    /// One pass of `terms`, the neighbours' density gradients read from the
+    /// step before's.
     template <class Terms, class Store>
     void pass(const Terms& terms, Store&& store) {
       FieldView<D> f = field_view(ps);
       if (lagged())
         for (int d = 0; d < D; ++d) f.grho[d] = ps.grad_rho_lagged(d).data();
-      if (ctx.reference_loop)
-        reference_pair_loop<D>(ps.owned(), ps.size(), f, scheme.kernel_, terms, store);
-      else
-        pair_loop<D>(ctx.cells, f, scheme.kernel_, terms, store, ctx.threading);
+      run_pass(ctx, f, scheme.kernel_, terms, store);
     }
     /// Antuono's diffusion reads the gradients of the step before (the pass
     /// that computes this step's is the one that uses them).
-    bool lagged() const { return ctx.scene.scheme.density_diffusion == DiffusionKind::antuono; }
+    bool lagged() const { return ctx.scene.scheme.lags_gradient(); }
     /// The run's first step has no step before: its gradients from a pass
     /// of the renormalisation sums at r^0 (as the Regulariser takes them).
     void prime_gradient() {
@@ -197,14 +191,14 @@ class ImprovedScheme final : public Scheme {
       // The images take eq. (5) and continuity, not the diffusion (as the
       // symplectic passes and the conventional scheme's fused pass do).
       const TermList<D, PressureEnergyConsistent<D>, ArtificialViscosity<D>, Continuity<D>> imaged{{pr, av, {}}};
+      auto rates_of = [&](std::size_t a, const Accumulator<D>& acc) {
+        const Accumulator<D> all = with_ghosts(ctx, scheme.kernel_, imaged, a, acc);
+        force(a, all);
+        drho[a] = all.drho;
+      };
       if (!ctx.scene.scheme.regularises()) {
-        auto store = [&](std::size_t a, const Accumulator<D>& acc) {
-          const Accumulator<D> all = with_ghosts(ctx, scheme.kernel_, imaged, a, acc);
-          force(a, all);
-          drho[a] = all.drho;
-        };
         with_diffusion(
-            ctx, scheme.kernel_, [&](const auto& terms) { pass(terms, store); }, pr, av, Continuity<D>{});
+            ctx, scheme.kernel_, [&](const auto& terms) { pass(terms, rates_of); }, pr, av, Continuity<D>{});
         return;
       }
       // The shift needs |v^{n+1/2}|, computed here as kick_half() will.
@@ -213,9 +207,7 @@ class ImprovedScheme final : public Scheme {
       auto ax = ps.acc(0), ay = ps.acc(1);
       const double k = first ? 0.5 * ctx.dt : ctx.dt;
       auto store = [&](std::size_t a, const Accumulator<D>& acc) {
-        const Accumulator<D> all = with_ghosts(ctx, scheme.kernel_, imaged, a, acc);
-        force(a, all);
-        drho[a] = all.drho;
+        rates_of(a, acc);
         const double ux = vx[a] + k * ax[a], uy = vy[a] + k * ay[a];
         reg(a, acc, std::sqrt(ux * ux + uy * uy));
       };

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <memory>
 #include <span>
+#include <utility>
 
 #include "core/particles/neighbour_list.hpp"
 #include "core/physics/kernels.hpp"
@@ -25,15 +26,21 @@ namespace reefsph::passes {
 using PS = ParticleSet<2>;
 constexpr int D = 2;
 
-/// Run one neighbour pass with the production or the reference loop.
+/// Run one neighbour pass with the production or the reference loop, on the
+/// columns `f` points to.
 template <class Kernel, class Terms, class Store>
-void run_pass(StepContext& ctx, const Kernel& k, const Terms& terms, Store&& store) {
+void run_pass(StepContext& ctx, const FieldView<D>& f, const Kernel& k, const Terms& terms, Store&& store) {
   const PS& ps = ctx.state.particles;
-  const FieldView<D> f = field_view(ps);
   if (ctx.reference_loop)
     reference_pair_loop<D>(ps.owned(), ps.size(), f, k, terms, store);
   else
     pair_loop<D>(ctx.cells, f, k, terms, store, ctx.threading);
+}
+
+/// Run one neighbour pass on the particles' own columns.
+template <class Kernel, class Terms, class Store>
+void run_pass(StepContext& ctx, const Kernel& k, const Terms& terms, Store&& store) {
+  run_pass(ctx, field_view(ctx.state.particles), k, terms, std::forward<Store>(store));
 }
 
 /// A pass replayed from `list` when it holds this step's pairs (bitwise the
@@ -321,6 +328,11 @@ struct LeapFrogSteps {
     });
   }
   void drift_half(double dt) { drift_by(ctx, dt, ps.v_half(0), ps.v_half(1)); }
+  /// After Shepard's filter: rho^{n-1/2} := the smoothed rho^n.
+  void reset_half_density() {
+    auto rho = ps.rho(), rhoh = ps.rho_half();
+    for_owned(ctx, [&](std::size_t i) { rhoh[i] = rho[i]; });
+  }
   /// v^{n+1} = v^{n+1/2} + h F^n, likewise rho; then the equation of state.
   void estimate(double h) {
     auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), ax = ps.acc(0), ay = ps.acc(1);

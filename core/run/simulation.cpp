@@ -30,7 +30,7 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
     state_.particles = fill_water(scene_, walls_, &warnings_);
   ColumnUse use;
   use.half_step = scheme_->carries_half_step();
-  use.lagged_gradient = scheme_->carries_half_step() && scene_.scheme.density_diffusion == DiffusionKind::antuono;
+  use.lagged_gradient = scene_.scheme.lags_gradient();
   use.scratch = scene_.scheme.shepard_interval > 0;
   use.regularisation = scene_.scheme.regularises();
   use.correction = scene_.scheme.gradient_correction != GradientCorrection::none;

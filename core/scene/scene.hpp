@@ -188,6 +188,11 @@ struct SchemeParams {
   /// Whether the step's passes replay recorded pairs (symplectic Euler's
   /// continuity pass, neighbour_list.hpp).
   bool records_pairs() const { return integrator == IntegratorKind::symplectic_euler; }
+  /// Whether Antuono's diffusion reads the density gradients of the step
+  /// before (the leap-frog's one pass; ParticleSet::kGradLag).
+  bool lags_gradient() const {
+    return integrator == IntegratorKind::leap_frog && density_diffusion == DiffusionKind::antuono;
+  }
   /// Whether the step needs the renormalisation pass (regularise.hpp).
   bool regularises() const { return shifting != ShiftingKind::none || density_diffusion == DiffusionKind::antuono; }
   static const std::vector<Key<SchemeParams>>& keys();
