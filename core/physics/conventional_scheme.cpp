@@ -26,7 +26,6 @@ class ConventionalScheme final : public Scheme {
   double support() const override { return kernel_.support(); }
 
   void step(StepContext& ctx) override {
-    PS& ps = ctx.state.particles;
     if (shepard_due(ctx)) {
       shepard(ctx, kernel_);
       LeapFrogSteps{ctx}.reset_half_density();
