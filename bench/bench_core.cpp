@@ -188,9 +188,7 @@ void BM_ContinuityDiffusionReplay(benchmark::State& state) {
 }
 BENCHMARK(BM_ContinuityDiffusionReplay)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_RenormalisationReplay(benchmark::State& state) {
-  replay(state, TermList<2, RenormalisationSums<2>>{{RenormalisationSums<2>{1.0 / WendlandC2<2>{kH}.W(kDp)}}});
-}
+void BM_RenormalisationReplay(benchmark::State& state) { replay(state, TermList<2, RenormalisationSums<2>>{}); }
 BENCHMARK(BM_RenormalisationReplay)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_FusedPassConventional(benchmark::State& state) {

@@ -1,7 +1,8 @@
 #!/bin/sh
 # Do two builds give bitwise the same results? Short runs of every scheme
 # (the dam break, the reef tank with its wall images, wave maker and gauges,
-# the standing wave with the gradient correction), one and two threads, with
+# the standing wave with the gradient correction; delta-plus on the leap-frog
+# and with delta-plus's shift), one and two threads, with
 # each binary; every row of the CSV files and every dataset of the HDF5 files
 # (snapshots and the final checkpoint) must be equal to the bit. Wall times
 # and versions live in run.json, which is not compared, and in the
@@ -74,6 +75,10 @@ run dam-break-delta-plus 2 dam-break scheme.name=delta-plus time.end=0.05
 run reef-tank-delta-plus 1 reef-tank settle.time=0.01 time.end=0.03
 run reef-tank-delta-plus-2threads 2 reef-tank settle.time=0.01 time.end=0.03
 run reef-tank-improved 2 reef-tank scheme.name=improved particles.h_over_dp=1.5 settle.time=0.01 time.end=0.03
+run reef-tank-leap-frog 2 reef-tank scheme.integrator=leap-frog settle.time=0.01 time.end=0.03
+run reef-tank-anti-clustering 1 reef-tank scheme.shifting=delta-plus settle.time=0.01 time.end=0.03
+run reef-tank-leap-frog-anti-clustering 1 reef-tank scheme.integrator=leap-frog scheme.shifting=delta-plus \
+  settle.time=0.01 time.end=0.03
 run standing-wave-corrected 2 "$scenes/standing-wave.toml" scheme.name=delta-plus scheme.gradient_correction=surface \
   scheme.gradient_correction_depth=0.05 time.end=0.05
 echo "all runs bitwise equal ($work)"

@@ -52,7 +52,7 @@ Sums renormalisation_sums(const ParticleSet<2>& ps) {
   const WendlandC2<2> k(kH);
   Sums s;
   s.acc.resize(ps.size());
-  const TermList<2, RenormalisationSums<2>> t{{RenormalisationSums<2>{1.0 / k.W(kDp)}}};
+  const TermList<2, RenormalisationSums<2>, AntiClusteringSum<2>> t{{RenormalisationSums<2>{}, {1.0 / k.W(kDp)}}};
   reference_pair_loop<2>(ps.size(), ps.size(), field_view(ps), k, t,
                          [&](std::size_t a, const Accumulator<2>& acc) { s.acc[a] = acc; });
   return s;
@@ -254,7 +254,7 @@ struct Tank {
 // the uncompleted values); without them the bottom row's M_yy is about 0.6.
 TEST(WallGhosts, ImagesCompleteTheKernelOfALatticeInACorner) {
   const Tank t(false);
-  const TermList<2, RenormalisationSums<2>> terms{{RenormalisationSums<2>{1.0 / WendlandC2<2>(kH).W(kDp)}}};
+  const TermList<2, RenormalisationSums<2>> terms{};
   const auto plain = t.sums(terms, false), done = t.sums(terms, true);
   const auto& inside = done[at(15, 8)];
   EXPECT_LT(plain[at(15, 0)].M[2], 0.8);
@@ -351,7 +351,7 @@ namespace {
 // matrix of its sums.
 void set_correction(ParticleSet<2>& ps, bool identity) {
   const WendlandC2<2> k(kH);
-  const TermList<2, RenormalisationSums<2>, ShepardSums<2>> t{{RenormalisationSums<2>{1.0 / k.W(kDp)}, {}}};
+  const TermList<2, RenormalisationSums<2>, ShepardSums<2>> t{};
   std::vector<std::array<double, 3>> L(ps.size());
   reference_pair_loop<2>(ps.size(), ps.size(), field_view(ps), k, t,
                          [&](std::size_t a, const Accumulator<2>& acc) { L[a] = corrected_matrix(acc); });

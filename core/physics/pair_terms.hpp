@@ -15,6 +15,8 @@
 /// |                           |          | 2009, Antuono et al. 2010      |
 /// | RenormalisationSums       | -        | option: the sums regularise.hpp|
 /// |                           |          | turns into L, lambda, shifts   |
+/// | AntiClusteringSum         | -        | option: delta-plus shifting's  |
+/// |                           |          | tensile part (Sun et al. 2017) |
 /// | PressureCorrected         | (5)      | option: eq. (5) with the kernel|
 /// |                           |          | gradient corrected (Bonet-Lok) |
 /// | ContinuityCorrected       | (9)      | option: the same for eq. (9)   |
@@ -69,7 +71,8 @@ struct PairGeom {
 
 /// Which Accumulator fields a term writes (its `outputs`), so that the loops
 /// sum only those.
-enum TermOutput : unsigned { kOutAcc = 1u, kOutDrho = 2u, kOutShepard = 4u, kOutGeometry = 8u };
+/// kOutGeometry: M, gc and gr; kOutTensile: gt.
+enum TermOutput : unsigned { kOutAcc = 1u, kOutDrho = 2u, kOutShepard = 4u, kOutGeometry = 8u, kOutTensile = 16u };
 
 /// Independent entries of a symmetric D x D matrix: xx, xy, yy in 2D;
 /// xx, xy, xz, yy, yz, zz in 3D.
@@ -83,7 +86,8 @@ struct Accumulator {
   double drho = 0.0;  // density rate
   double num = 0.0;   // Shepard numerator  sum m_b W_ab
   double den = 0.0;   // Shepard denominator sum m_b/rho_b W_ab
-  // RenormalisationSums (kOutGeometry), with V_b = m_b / rho_b:
+  // RenormalisationSums (kOutGeometry) and AntiClusteringSum (kOutTensile),
+  // with V_b = m_b / rho_b:
   double M[kSym<D>] = {};  // sum V_b (r_b - r_a) (x) grad_a W_ab, symmetric
   double gc[D] = {};       // sum V_b grad_a W_ab (gradient of the particle concentration)
   double gr[D] = {};       // sum V_b (rho_b - rho_a) grad_a W_ab
@@ -282,13 +286,11 @@ struct DeltaDiffusion {
 
 /// The sums of particle regularisation (regularise.hpp): the renormalisation
 /// matrix M_a = sum V_b (r_b - r_a) (x) grad_a W_ab (the identity for a full,
-/// regular support), the concentration gradient, the raw density gradient and
-/// the anti-clustering sum of delta-plus shifting, (W_ab / W(dp))^4 grad W.
+/// regular support), the concentration gradient and the raw density gradient.
 template <int D>
 struct RenormalisationSums {
-  static constexpr bool needs_W = true;
+  static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutGeometry;
-  double inv_wdp;  // 1 / W(dp)
   REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
                                     Accumulator<D>& acc) const {
     const double vb = f.m[b] / f.rho[b];
@@ -296,13 +298,28 @@ struct RenormalisationSums {
     int k = 0;
     for (int i = 0; i < D; ++i)
       for (int j = i; j < D; ++j) acc.M[k++] -= vf * g.dx[i] * g.dx[j];
-    const double q = g.W * inv_wdp, q2 = q * q;
     const double dr = f.rho[b] - f.rho[a];
     for (int d = 0; d < D; ++d) {
       acc.gc[d] += vf * g.dx[d];
       acc.gr[d] += dr * vf * g.dx[d];
-      acc.gt[d] += q2 * q2 * vf * g.dx[d];
     }
+  }
+};
+
+/// The anti-clustering sum of delta-plus shifting (Sun et al. 2017),
+/// T_a = sum V_b (W_ab / W(dp))^4 grad_a W_ab: a term of its own, so that
+/// the passes of a scene that shifts otherwise (Lind's shift, or none) pay
+/// neither it nor the kernel value W it needs.
+template <int D>
+struct AntiClusteringSum {
+  static constexpr bool needs_W = true;
+  static constexpr unsigned outputs = kOutTensile;
+  double inv_wdp;  // 1 / W(dp)
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int, int b, const PairGeom<D>& g,
+                                    Accumulator<D>& acc) const {
+    const double vf = f.m[b] / f.rho[b] * g.F;
+    const double q = g.W * inv_wdp, q2 = q * q;
+    for (int d = 0; d < D; ++d) acc.gt[d] += q2 * q2 * vf * g.dx[d];
   }
 };
 
@@ -359,5 +376,11 @@ struct TermList {
     (std::get<I>(terms)(f, a, b, g, acc), ...);
   }
 };
+
+/// `list` with `term` appended.
+template <int D, class... Terms, class Term>
+TermList<D, Terms..., Term> append(const TermList<D, Terms...>& list, const Term& term) {
+  return {std::tuple_cat(list.terms, std::tuple<Term>{term})};
+}
 
 }  // namespace reefsph

@@ -32,8 +32,6 @@ class ImprovedScheme final : public Scheme {
         kernel_{s.h()},
         momentum_{{PressureEnergyConsistent<D>{},
                    ArtificialViscosity<D>{s.scheme.beta_av, s.h(), s.scheme.eta2_over_h2 * s.h() * s.h()}}},
-        fused_{{std::get<0>(momentum_.terms), std::get<1>(momentum_.terms),
-                RenormalisationSums<D>{1.0 / kernel_.W(s.particles.dp)}}},
         corrected_{{PressureCorrected<D>{}, std::get<1>(momentum_.terms)}},
         corrects_(s.scheme.gradient_correction != GradientCorrection::none),
         leap_frog_(s.scheme.integrator == IntegratorKind::leap_frog),
@@ -103,7 +101,8 @@ class ImprovedScheme final : public Scheme {
           const double ux = vx[a] + dt * ax[a], uy = vy[a] + dt * ay[a];
           reg(a, acc, std::sqrt(ux * ux + uy * uy));
         };
-        recording_pass(ctx, scheme.kernel_, scheme.fused_, store, list());
+        with_shift_sums(ctx, scheme.kernel_, scheme.momentum_,
+                        [&](const auto& terms) { recording_pass(ctx, scheme.kernel_, terms, store, list()); });
       } else {
         recording_pass(ctx, scheme.kernel_, scheme.momentum_, store_of(scheme.momentum_), list());
       }
@@ -172,8 +171,7 @@ class ImprovedScheme final : public Scheme {
     /// The run's first step has no step before: its gradients from a pass
     /// of the renormalisation sums at r^0 (as the Regulariser takes them).
     void prime_gradient() {
-      const TermList<D, RenormalisationSums<D>> terms{
-          {RenormalisationSums<D>{1.0 / scheme.kernel_.W(ctx.scene.particles.dp)}}};
+      const TermList<D, RenormalisationSums<D>> terms{};
       auto gx = ps.grad_rho_lagged(0), gy = ps.grad_rho_lagged(1);
       run_pass(ctx, scheme.kernel_, terms, [&](std::size_t a, const Accumulator<D>& acc) {
         const Vec2 g = density_gradient(acc, renormalise(acc.M));
@@ -211,9 +209,10 @@ class ImprovedScheme final : public Scheme {
         const double ux = vx[a] + k * ax[a], uy = vy[a] + k * ay[a];
         reg(a, acc, std::sqrt(ux * ux + uy * uy));
       };
-      with_diffusion(
-          ctx, scheme.kernel_, [&](const auto& terms) { pass(terms, store); }, pr, av, std::get<2>(scheme.fused_.terms),
-          Continuity<D>{});
+      auto go = [&](const auto& terms) {
+        with_shift_sums(ctx, scheme.kernel_, terms, [&](const auto& all) { pass(all, store); });
+      };
+      with_diffusion(ctx, scheme.kernel_, go, pr, av, Continuity<D>{});
       // This step's gradients (the Regulariser's) are the next step's lagged
       // ones; the halo's come with the next step's halo of carried columns.
       if (lagged())
@@ -232,8 +231,7 @@ class ImprovedScheme final : public Scheme {
     PS& ps = ctx.state.particles;
     auto L0 = ps.corr(0), L1 = ps.corr(1), L2 = ps.corr(2);
     const auto y = ps.x(1);
-    const TermList<D, RenormalisationSums<D>, ShepardSums<D>> terms{
-        {RenormalisationSums<D>{1.0 / kernel_.W(ctx.scene.particles.dp)}, ShepardSums<D>{}}};
+    const TermList<D, RenormalisationSums<D>, ShepardSums<D>> terms{};
     auto store = [&](std::size_t a, const Accumulator<D>& acc) {
       std::array<double, 3> L{1.0, 0.0, 1.0};
       if (y[a] >= corrected_from_) L = corrected_matrix(with_ghosts(ctx, kernel_, terms, a, acc));
@@ -257,8 +255,6 @@ class ImprovedScheme final : public Scheme {
   const char* name_;
   WendlandC2<D> kernel_;
   TermList<D, PressureEnergyConsistent<D>, ArtificialViscosity<D>> momentum_;
-  // Eq. (5) and the renormalisation sums in one pass (fuses_).
-  TermList<D, PressureEnergyConsistent<D>, ArtificialViscosity<D>, RenormalisationSums<D>> fused_;
   // Eq. (5) with the corrected kernel gradient, when the scene asks for it.
   TermList<D, PressureCorrected<D>, ArtificialViscosity<D>> corrected_;
   bool corrects_;

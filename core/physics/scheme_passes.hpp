@@ -217,6 +217,19 @@ void continuity_pass(StepContext& ctx, const Kernel& k, Store&& store, const Nei
   with_diffusion(ctx, k, go, Cont{});
 }
 
+/// The renormalisation sums a step's shift needs, appended to `terms` and
+/// handed to go(terms): RenormalisationSums, and the anti-clustering sum when
+/// the scene shifts as delta-plus does (no scene pays for what it does not
+/// use: with Lind's shift the sum was multiplied by zero).
+template <class Kernel, class Terms, class Go>
+void with_shift_sums(const StepContext& ctx, const Kernel& k, const Terms& terms, Go&& go) {
+  const auto with = append(terms, RenormalisationSums<D>{});
+  if (ctx.scene.scheme.shifting == ShiftingKind::delta_plus)
+    go(append(with, AntiClusteringSum<D>{1.0 / k.W(ctx.scene.particles.dp)}));
+  else
+    go(with);
+}
+
 /// What the renormalisation sums (regularise.hpp) of one particle give: the
 /// renormalised density gradient for Antuono's diffusion and this step's
 /// particle shift, from the speed |v^{n+1}| the drift will use.
@@ -227,7 +240,8 @@ struct Regulariser {
   ShiftRule rule;
   std::span<double> gx, gy, sx, sy;
   std::span<const double> px, py;
-  TermList<D, RenormalisationSums<D>> terms;
+  bool tensile;    // the shift has the anti-clustering part (delta-plus shifting)
+  double inv_wdp;  // 1 / W(dp), for it
   Regulariser(StepContext& c, const Kernel& kernel)
       : ctx(c),
         k(kernel),
@@ -240,9 +254,10 @@ struct Regulariser {
         sy(c.state.particles.shift(1)),
         px(c.state.particles.x(0)),
         py(c.state.particles.x(1)),
-        terms{{RenormalisationSums<D>{1.0 / kernel.W(c.scene.particles.dp)}}} {}
-  /// acc: particle a's fluid sums of `terms` (other fields are not read);
-  /// u: its speed |v^{n+1}|.
+        tensile(c.scene.scheme.shifting == ShiftingKind::delta_plus),
+        inv_wdp(1.0 / kernel.W(c.scene.particles.dp)) {}
+  /// acc: particle a's fluid sums of the terms with_shift_sums() appends
+  /// (other fields are not read); u: its speed |v^{n+1}|.
   void operator()(std::size_t a, const Accumulator<D>& acc, double u) const {
     // Antuono's gradient from the fluid's own sums: exact for linear fields.
     const Renormalised r = renormalise(acc.M);
@@ -252,7 +267,9 @@ struct Regulariser {
     if (ctx.scene.scheme.shifting == ShiftingKind::none) return;
     // The shift and the surface test see the wall images: a wall is not a
     // free surface, and does not draw particles into it.
-    const Accumulator<D> sums = with_ghosts(ctx, k, terms, a, acc);
+    const TermList<D, RenormalisationSums<D>> plain{};
+    const Accumulator<D> sums = tensile ? with_ghosts(ctx, k, append(plain, AntiClusteringSum<D>{inv_wdp}), a, acc)
+                                        : with_ghosts(ctx, k, plain, a, acc);
     Vec2 dr = particle_shift(rule, sums, renormalise(sums.M), u * ctx.dt);
     if (!ctx.walls.empty()) {
       const Vec2 xa(px[a], py[a]);
@@ -281,7 +298,7 @@ void regularise(StepContext& ctx, const Kernel& k, const NeighbourList<D>* list)
   auto vx = ps.v(0), vy = ps.v(1);
   const Regulariser<Kernel> reg(ctx, k);
   auto store = [&](std::size_t a, const Accumulator<D>& acc) { reg(a, acc, std::sqrt(vx[a] * vx[a] + vy[a] * vy[a])); };
-  replay_or_run(ctx, k, reg.terms, store, list);
+  with_shift_sums(ctx, k, TermList<D>{}, [&](const auto& terms) { replay_or_run(ctx, k, terms, store, list); });
   refresh_gradient_halo(ctx);
 }
 
