@@ -233,3 +233,76 @@ TEST(CellList, VectorCandidateTestFormsTheScalarBlocks) {
   g.flush();
   EXPECT_TRUE(at_radius.b.empty() || at_radius.b[0].empty()) << "a pair at exactly 2h is outside the support";
 }
+
+// A cell's gathered candidates (one run shared by all its particles, padded
+// with candidates at infinity) must form exactly the blocks that the stencil's
+// ranges form, in the vector form and the scalar reference alike: the same
+// pairs in the same order, so bitwise the same sums. Owned and halo particles
+// (the last 400 are halo), about 90 neighbours a particle so that rows pass
+// several full blocks.
+TEST(CellList, CellCandidatesFormTheBlocksOfTheStencilRanges) {
+  const WendlandC2<2> k{0.05};
+  const double s = k.support();
+  ParticleSet<2> ps = cloud(3000, 0.0, 1.0, s, 11);
+  ps.set_owned(2600);
+  CellList<2> cl;
+  cl.setup(Grid<2>::cover(Vec2(-0.1, -0.1), Vec2(1.1, 1.1), s), ps.size());
+  cl.build(ps);
+  const FieldView<2> f = field_view(ps);
+  const WSum terms;
+  std::size_t particles = 0, most_blocks = 0;
+  for (std::size_t r = 0; r < cl.cells(); ++r) {
+    if (cl.begin(r) == cl.end(r)) continue;
+    detail::CellCandidates<2> listed;
+    ASSERT_TRUE(listed.gather(cl, f, cl.stencil(r))) << "cell " << r;
+    ASSERT_EQ(listed.n % detail::kCandidateWidth, 0);
+    for (auto a = cl.begin(r); a < cl.end(r); ++a) {
+      BlockLog vec, lst, ref;
+      detail::Gatherer<2, WendlandC2<2>, WSum, BlockLog> gv(f, k, terms, vec, s * s, a);
+      detail::Gatherer<2, WendlandC2<2>, WSum, BlockLog> gl(f, k, terms, lst, s * s, a);
+      detail::Gatherer<2, WendlandC2<2>, WSum, BlockLog> gr(f, k, terms, ref, s * s, a);
+      gv.candidates(listed);
+      gl.candidates_scalar(listed);
+      for (const auto nb : cl.stencil(r)) {
+        if (nb < 0) continue;
+        const auto c = static_cast<std::size_t>(nb);
+        gr.candidates_scalar(cl.begin(c), cl.end(c));
+        gr.candidates_scalar(cl.halo_begin(c), cl.halo_end(c));
+      }
+      gv.flush();
+      gl.flush();
+      gr.flush();
+      ASSERT_EQ(vec.b, ref.b) << "particle " << a;
+      ASSERT_EQ(lst.b, ref.b) << "particle " << a;
+      ASSERT_EQ(vec.F, ref.F);
+      ASSERT_EQ(vec.W, ref.W);
+      const auto v = gv.sum.total(), l = gl.sum.total(), e = gr.sum.total();
+      ASSERT_EQ(v.num, e.num);
+      ASSERT_EQ(l.num, e.num);
+      ASSERT_EQ(v.den, e.den);
+      ++particles;
+      most_blocks = std::max(most_blocks, ref.b.size());
+    }
+  }
+  EXPECT_EQ(particles, 2600u);
+  EXPECT_GE(most_blocks, 2u) << "rows must pass a full block";
+}
+
+// Where the stencil holds more candidates than a cell's list has room for,
+// gather() refuses, and the pair loop takes the stencil's ranges instead:
+// its pairs still equal brute force.
+TEST(CellList, CrowdedStencilFallsBackToTheRanges) {
+  const WendlandC2<2> k{0.05};
+  const double s = k.support();
+  ParticleSet<2> ps = cloud(detail::CellCandidates<2>::kCapacity + 200, 0.2, 0.35, s, 5);
+  CellList<2> cl;
+  cl.setup(Grid<2>::cover(Vec2(0.0, 0.0), Vec2(0.6, 0.6), s), ps.size());
+  cl.build(ps);
+  const FieldView<2> f = field_view(ps);
+  detail::CellCandidates<2> listed;
+  EXPECT_FALSE(listed.gather(cl, f, cl.stencil(cl.rank_of_point(Vec2(0.27, 0.27)))));
+  Pairs got;
+  pair_loop<2>(
+      cl, f, k, Recorder{ps.id().data(), &got}, [](std::size_t, const Accumulator<2>&) {}, Threading::serial);
+  EXPECT_EQ(got, brute_force(ps, s));
+}

@@ -5,7 +5,9 @@
 /// - pair_loop: the production loop over Morton-ordered cell lists, threaded
 ///   with OpenMP over cells when asked. Each owned particle gathers its own
 ///   sums (no scattered writes), so results do not depend on the thread count:
-///   every particle sums its neighbours in the same (cell, id) order.
+///   every particle sums its neighbours in the same (cell, id) order. A
+///   cell's candidates are gathered once for all its particles
+///   (CellCandidates), which then test them as one run.
 /// - reference_pair_loop: the plain scalar loop over all pairs, kept forever
 ///   as the reference the fast loop is tested against.
 #pragma once
@@ -16,6 +18,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <span>
 #include <type_traits>
 
 #include "core/particles/cell_list.hpp"
@@ -39,16 +43,18 @@ constexpr int kBlock = 64;
 constexpr int kLanes = 4;
 
 /// Which Accumulator fields a term list writes (Terms::outputs).
-template <class Terms> constexpr bool writes(unsigned what) {
+template <class Terms>
+constexpr bool writes(unsigned what) {
   return (Terms::outputs & what) != 0;
 }
 
-template <int D, class Terms> class Summer {
-public:
+template <int D, class Terms>
+class Summer {
+ public:
   /// Add the pairs (a, b[j]) for j < n (n <= kBlock), with F (and W when the
   /// terms need it) already evaluated.
-  void add(const FieldView<D> &f, std::size_t a, const std::uint32_t *b,
-           const double *F, const double *W, int n, const Terms &terms) {
+  void add(const FieldView<D>& f, std::size_t a, const std::uint32_t* b, const double* F, const double* W, int n,
+           const Terms& terms) {
     alignas(64) double out[kOutputs][kBlock + kLanes];
     const int ia = static_cast<int>(a);
     for (int j = 0; j < n; ++j) {
@@ -65,72 +71,54 @@ public:
       terms(f, ia, ib, g, t);
       int c = 0;
       if constexpr (writes<Terms>(kOutAcc))
-        for (int d = 0; d < D; ++d)
-          out[c++][j] = t.a[d];
-      if constexpr (writes<Terms>(kOutDrho))
-        out[c++][j] = t.drho;
+        for (int d = 0; d < D; ++d) out[c++][j] = t.a[d];
+      if constexpr (writes<Terms>(kOutDrho)) out[c++][j] = t.drho;
       if constexpr (writes<Terms>(kOutShepard)) {
         out[c++][j] = t.num;
         out[c++][j] = t.den;
       }
       if constexpr (writes<Terms>(kOutGeometry)) {
-        for (int k = 0; k < kSym<D>; ++k)
-          out[c++][j] = t.M[k];
-        for (int d = 0; d < D; ++d)
-          out[c++][j] = t.gc[d];
-        for (int d = 0; d < D; ++d)
-          out[c++][j] = t.gr[d];
+        for (int k = 0; k < kSym<D>; ++k) out[c++][j] = t.M[k];
+        for (int d = 0; d < D; ++d) out[c++][j] = t.gc[d];
+        for (int d = 0; d < D; ++d) out[c++][j] = t.gr[d];
       }
       if constexpr (writes<Terms>(kOutTensile))
-        for (int d = 0; d < D; ++d)
-          out[c++][j] = t.gt[d];
+        for (int d = 0; d < D; ++d) out[c++][j] = t.gt[d];
     }
     // Pad to whole lanes with zeros, then add lane by lane.
     const int padded = (n + kLanes - 1) / kLanes * kLanes;
     for (int c = 0; c < kOutputs; ++c)
-      for (int j = n; j < padded; ++j)
-        out[c][j] = 0.0;
+      for (int j = n; j < padded; ++j) out[c][j] = 0.0;
     for (int c = 0; c < kOutputs; ++c)
       for (int j = 0; j < padded; j += kLanes)
-        for (int l = 0; l < kLanes; ++l)
-          lane_[c][l] += out[c][j + l];
+        for (int l = 0; l < kLanes; ++l) lane_[c][l] += out[c][j + l];
   }
   /// The sums: lanes combined as (0 + 1) + (2 + 3).
   Accumulator<D> total() const {
     Accumulator<D> acc;
-    auto sum = [&](int c) {
-      return (lane_[c][0] + lane_[c][1]) + (lane_[c][2] + lane_[c][3]);
-    };
+    auto sum = [&](int c) { return (lane_[c][0] + lane_[c][1]) + (lane_[c][2] + lane_[c][3]); };
     int c = 0;
     if constexpr (writes<Terms>(kOutAcc))
-      for (int d = 0; d < D; ++d)
-        acc.a[d] = sum(c++);
-    if constexpr (writes<Terms>(kOutDrho))
-      acc.drho = sum(c++);
+      for (int d = 0; d < D; ++d) acc.a[d] = sum(c++);
+    if constexpr (writes<Terms>(kOutDrho)) acc.drho = sum(c++);
     if constexpr (writes<Terms>(kOutShepard)) {
       acc.num = sum(c++);
       acc.den = sum(c++);
     }
     if constexpr (writes<Terms>(kOutGeometry)) {
-      for (int k = 0; k < kSym<D>; ++k)
-        acc.M[k] = sum(c++);
-      for (int d = 0; d < D; ++d)
-        acc.gc[d] = sum(c++);
-      for (int d = 0; d < D; ++d)
-        acc.gr[d] = sum(c++);
+      for (int k = 0; k < kSym<D>; ++k) acc.M[k] = sum(c++);
+      for (int d = 0; d < D; ++d) acc.gc[d] = sum(c++);
+      for (int d = 0; d < D; ++d) acc.gr[d] = sum(c++);
     }
     if constexpr (writes<Terms>(kOutTensile))
-      for (int d = 0; d < D; ++d)
-        acc.gt[d] = sum(c++);
+      for (int d = 0; d < D; ++d) acc.gt[d] = sum(c++);
     return acc;
   }
 
-private:
+ private:
   static constexpr int kOutputs =
-      (writes<Terms>(kOutAcc) ? D : 0) + (writes<Terms>(kOutDrho) ? 1 : 0) +
-      (writes<Terms>(kOutShepard) ? 2 : 0) +
-      (writes<Terms>(kOutGeometry) ? kSym<D> + 2 * D : 0) +
-      (writes<Terms>(kOutTensile) ? D : 0);
+      (writes<Terms>(kOutAcc) ? D : 0) + (writes<Terms>(kOutDrho) ? 1 : 0) + (writes<Terms>(kOutShepard) ? 2 : 0) +
+      (writes<Terms>(kOutGeometry) ? kSym<D> + 2 * D : 0) + (writes<Terms>(kOutTensile) ? D : 0);
   static_assert(kOutputs > 0, "a term list must write something");
   static_assert(kLanes == 4, "total() combines four lanes");
   double lane_[kOutputs][kLanes] = {};
@@ -148,31 +136,76 @@ struct PairBlock {
   alignas(64) double F[kBlock];
   alignas(64) double W[kBlock];
   int n;
-  PairBlock()
-      : n(0) {} // NOLINT(cppcoreguidelines-pro-type-member-init): see above
+  PairBlock() : n(0) {}  // NOLINT(cppcoreguidelines-pro-type-member-init): see above
+};
+
+/// The candidates of one cell's particles, gathered once for all of them:
+/// the particles of its stencil cells in the pair loop's order (stencil
+/// cell, owned before halo, index), their positions copied side by side and
+/// padded to whole groups of kCandidateWidth with candidates at infinity
+/// (never within the support). Every particle of the cell then tests one
+/// run of candidates instead of two ranges per stencil cell: the same
+/// candidates in the same order, so the same blocks. Left unset on
+/// construction (it lives on the stack of every cell's iteration).
+template <int D>
+struct CellCandidates {
+  static constexpr int kCapacity = 1024;
+  alignas(64) double x[D][kCapacity];
+  alignas(64) std::uint32_t b[kCapacity];
+  int n;
+  CellCandidates() : n(0) {}  // NOLINT(cppcoreguidelines-pro-type-member-init): see above
+  /// The candidates of the stencil cells around a cell; false (and nothing
+  /// usable) when they do not fit.
+  bool gather(const CellList<D>& cells, const FieldView<D>& f, std::span<const std::int32_t> stencil) {
+    std::size_t total = 0;
+    for (const auto nb : stencil) {
+      if (nb < 0) continue;
+      const auto c = static_cast<std::size_t>(nb);
+      total += (cells.end(c) - cells.begin(c)) + (cells.halo_end(c) - cells.halo_begin(c));
+    }
+    if (total + kCandidateWidth > static_cast<std::size_t>(kCapacity)) return false;
+    n = 0;
+    auto copy = [&](std::uint32_t b0, std::uint32_t b1) {
+      for (std::uint32_t i = b0; i < b1; ++i, ++n) {
+        for (int d = 0; d < D; ++d) x[d][n] = f.x[d][i];
+        b[n] = i;
+      }
+    };
+    for (const auto nb : stencil) {
+      if (nb < 0) continue;
+      const auto c = static_cast<std::size_t>(nb);
+      copy(cells.begin(c), cells.end(c));
+      copy(cells.halo_begin(c), cells.halo_end(c));
+    }
+    for (; n % kCandidateWidth != 0; ++n) {
+      for (int d = 0; d < D; ++d) x[d][n] = std::numeric_limits<double>::infinity();
+      b[n] = 0;
+    }
+    return true;
+  }
 };
 
 /// What a loop tells an observer (the neighbour-list recorder): a particle's
 /// pairs start, then arrive a block at a time in summation order.
 struct NoObserver {
   void begin(std::size_t) const {}
-  void block(std::size_t, const PairBlock &) const {}
+  void block(std::size_t, const PairBlock&) const {}
 };
 
 /// Gathers the pairs of particle a from candidate ranges, evaluates the
 /// kernel for each full block and feeds it to the summer and the observer.
-template <int D, class Kernel, class Terms, class Observer> struct Gatherer {
-  const FieldView<D> &f;
-  const Kernel &kernel;
-  const Terms &terms;
-  Observer &observer;
+template <int D, class Kernel, class Terms, class Observer>
+struct Gatherer {
+  const FieldView<D>& f;
+  const Kernel& kernel;
+  const Terms& terms;
+  Observer& observer;
   double s2;
   std::size_t a;
   PairBlock blk;
   Summer<D, Terms> sum;
 
-  Gatherer(const FieldView<D> &f_, const Kernel &k, const Terms &t, Observer &o,
-           double s2_, std::size_t a_)
+  Gatherer(const FieldView<D>& f_, const Kernel& k, const Terms& t, Observer& o, double s2_, std::size_t a_)
       : f(f_), kernel(k), terms(t), observer(o), s2(s2_), a(a_) {}
 
   /// Candidates b in [b0, b1): keep those within the support, in order.
@@ -186,11 +219,35 @@ template <int D, class Kernel, class Terms, class Observer> struct Gatherer {
 #endif
     candidates_scalar(b0, b1);
   }
+  /// The candidates of a cell's list, as candidates() would take them from
+  /// the stencil's ranges.
+  void candidates(const CellCandidates<D>& c) {
+#ifdef REEFSPH_SIMD_CANDIDATES
+    if constexpr (D == 2) {
+      candidates_simd(c);
+      return;
+    }
+#endif
+    candidates_scalar(c);
+  }
+  /// The reference form of candidates(c): one candidate at a time.
+  void candidates_scalar(const CellCandidates<D>& c) {
+    for (int k = 0; k < c.n; ++k) {
+      double r2 = 0.0;
+      for (int d = 0; d < D; ++d) {
+        const double dx = f.x[d][a] - c.x[d][k];
+        r2 += dx * dx;
+      }
+      blk.b[blk.n] = c.b[k];
+      blk.r2[blk.n] = r2;
+      blk.n += r2 < s2 ? 1 : 0;
+      if (blk.n == kBlock) flush();
+    }
+  }
   /// The reference: one candidate at a time, branch-free.
   void candidates_scalar(std::uint32_t b0, std::uint32_t b1) {
     double xa[D];
-    for (int d = 0; d < D; ++d)
-      xa[d] = f.x[d][a];
+    for (int d = 0; d < D; ++d) xa[d] = f.x[d][a];
     for (std::uint32_t b = b0; b < b1; ++b) {
       double r2 = 0.0;
       for (int d = 0; d < D; ++d) {
@@ -200,8 +257,7 @@ template <int D, class Kernel, class Terms, class Observer> struct Gatherer {
       blk.b[blk.n] = b;
       blk.r2[blk.n] = r2;
       blk.n += r2 < s2 ? 1 : 0;
-      if (blk.n == kBlock)
-        flush();
+      if (blk.n == kBlock) flush();
     }
   }
 #ifdef REEFSPH_SIMD_CANDIDATES
@@ -212,28 +268,21 @@ template <int D, class Kernel, class Terms, class Observer> struct Gatherer {
   /// form does, the up to three pairs past it carried into the next block:
   /// the blocks, and so the sums, are the scalar form's.
   void candidates_simd(std::uint32_t b0, std::uint32_t b1) {
-    const __m256d xa = _mm256_set1_pd(f.x[0][a]),
-                  ya = _mm256_set1_pd(f.x[1][a]), lim = _mm256_set1_pd(s2);
+    const __m256d xa = _mm256_set1_pd(f.x[0][a]), ya = _mm256_set1_pd(f.x[1][a]), lim = _mm256_set1_pd(s2);
     const __m128i step = _mm_setr_epi32(0, 1, 2, 3);
     std::uint32_t b = b0;
     int n = blk.n;
     for (; b + kCandidateWidth <= b1; b += kCandidateWidth) {
       const __m256d dx = _mm256_sub_pd(xa, _mm256_loadu_pd(f.x[0] + b));
       const __m256d dy = _mm256_sub_pd(ya, _mm256_loadu_pd(f.x[1] + b));
-      const __m256d r2 =
-          _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+      const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
       const int m = _mm256_movemask_pd(_mm256_cmp_pd(r2, lim, _CMP_LT_OQ));
-      const auto &pk = kPack[static_cast<std::size_t>(m)];
-      const __m256i lanes = _mm256_load_si256(
-          reinterpret_cast<const __m256i *>(pk.doubles.data()));
-      _mm256_storeu_pd(blk.r2 + n, _mm256_castps_pd(_mm256_permutevar8x32_ps(
-                                       _mm256_castpd_ps(r2), lanes)));
-      const __m128i ids =
-          _mm_add_epi32(_mm_set1_epi32(static_cast<int>(b)), step);
-      const __m128i bytes =
-          _mm_load_si128(reinterpret_cast<const __m128i *>(pk.bytes.data()));
-      _mm_storeu_si128(reinterpret_cast<__m128i *>(blk.b + n),
-                       _mm_shuffle_epi8(ids, bytes));
+      const auto& pk = kPack[static_cast<std::size_t>(m)];
+      const __m256i lanes = _mm256_load_si256(reinterpret_cast<const __m256i*>(pk.doubles.data()));
+      _mm256_storeu_pd(blk.r2 + n, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(r2), lanes)));
+      const __m128i ids = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(b)), step);
+      const __m128i bytes = _mm_load_si128(reinterpret_cast<const __m128i*>(pk.bytes.data()));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(blk.b + n), _mm_shuffle_epi8(ids, bytes));
       n += std::popcount(static_cast<unsigned>(m));
       if (n >= kBlock) {
         blk.n = kBlock;
@@ -248,6 +297,36 @@ template <int D, class Kernel, class Terms, class Observer> struct Gatherer {
     blk.n = n;
     candidates_scalar(b, b1);
   }
+  /// Four candidates of a cell's list at a time: as candidates_simd(b0, b1)
+  /// with the positions and indices read from the list, which has whole
+  /// groups only (no scalar remainder).
+  void candidates_simd(const CellCandidates<2>& c) {
+    const __m256d xa = _mm256_set1_pd(f.x[0][a]), ya = _mm256_set1_pd(f.x[1][a]), lim = _mm256_set1_pd(s2);
+    int n = blk.n;
+    for (int k = 0; k < c.n; k += kCandidateWidth) {
+      const __m256d dx = _mm256_sub_pd(xa, _mm256_load_pd(c.x[0] + k));
+      const __m256d dy = _mm256_sub_pd(ya, _mm256_load_pd(c.x[1] + k));
+      const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+      const int m = _mm256_movemask_pd(_mm256_cmp_pd(r2, lim, _CMP_LT_OQ));
+      const auto& pk = kPack[static_cast<std::size_t>(m)];
+      const __m256i lanes = _mm256_load_si256(reinterpret_cast<const __m256i*>(pk.doubles.data()));
+      _mm256_storeu_pd(blk.r2 + n, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(r2), lanes)));
+      const __m128i ids = _mm_load_si128(reinterpret_cast<const __m128i*>(c.b + k));
+      const __m128i bytes = _mm_load_si128(reinterpret_cast<const __m128i*>(pk.bytes.data()));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(blk.b + n), _mm_shuffle_epi8(ids, bytes));
+      n += std::popcount(static_cast<unsigned>(m));
+      if (n >= kBlock) {
+        blk.n = kBlock;
+        flush();
+        for (int j = kBlock; j < n; ++j) {
+          blk.b[j - kBlock] = blk.b[j];
+          blk.r2[j - kBlock] = blk.r2[j];
+        }
+        n -= kBlock;
+      }
+    }
+    blk.n = n;
+  }
   /// For each 4-bit mask, the permutations that pack its lanes to the front:
   /// 32-bit lane pairs for the r^2 (doubles), bytes for the indices.
   struct Pack {
@@ -259,12 +338,10 @@ template <int D, class Kernel, class Terms, class Observer> struct Gatherer {
     for (int m = 0; m < 16; ++m) {
       int k = 0;
       for (int l = 0; l < 4; ++l) {
-        if (!((m >> l) & 1))
-          continue;
+        if (!((m >> l) & 1)) continue;
         t[m].doubles[2 * k] = 2 * l;
         t[m].doubles[2 * k + 1] = 2 * l + 1;
-        for (int c = 0; c < 4; ++c)
-          t[m].bytes[4 * k + c] = static_cast<char>(4 * l + c);
+        for (int c = 0; c < 4; ++c) t[m].bytes[4 * k + c] = static_cast<char>(4 * l + c);
         ++k;
       }
     }
@@ -277,8 +354,7 @@ template <int D, class Kernel, class Terms, class Observer> struct Gatherer {
     for (int j = 0; j < n; ++j) {
       const double r = std::sqrt(blk.r2[j]);
       blk.F[j] = kernel.F(r);
-      if constexpr (Terms::needs_W)
-        blk.W[j] = kernel.W(r);
+      if constexpr (Terms::needs_W) blk.W[j] = kernel.W(r);
     }
     observer.block(a, blk);
     sum.add(f, a, blk.b, blk.F, blk.W, n, terms);
@@ -286,37 +362,37 @@ template <int D, class Kernel, class Terms, class Observer> struct Gatherer {
   }
 };
 
-} // namespace detail
+}  // namespace detail
 
 /// For every owned particle a (in cell order), accumulate `terms` over all
 /// neighbours b within the kernel support (a itself included), in the order
 /// (stencil cell, owned before halo, id), then call store(a, acc).
 /// `observer`, when given, sees every pair (neighbour_list.hpp records them).
-template <int D, class Kernel, class Terms, class Store,
-          class Observer = detail::NoObserver>
-void pair_loop(const CellList<D> &cells, const FieldView<D> &f,
-               const Kernel &kernel, const Terms &terms, Store &&store,
-               Threading threading, Observer &&observer = {}) {
+template <int D, class Kernel, class Terms, class Store, class Observer = detail::NoObserver>
+void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& kernel, const Terms& terms, Store&& store,
+               Threading threading, Observer&& observer = {}) {
   const double s2 = kernel.support() * kernel.support();
   const long nc = static_cast<long>(cells.cells());
-#pragma omp parallel for schedule(dynamic,                                     \
-                                  64) if (threading == Threading::openmp)
+#pragma omp parallel for schedule(dynamic, 64) if (threading == Threading::openmp)
   for (long r = 0; r < nc; ++r) {
     const auto b0 = cells.begin(static_cast<std::size_t>(r));
     const auto e0 = cells.end(static_cast<std::size_t>(r));
-    if (b0 == e0)
-      continue;
+    if (b0 == e0) continue;
     const auto stencil = cells.stencil(static_cast<std::size_t>(r));
+    detail::CellCandidates<D> listed;
+    const bool fits = listed.gather(cells, f, stencil);
     for (auto a = b0; a < e0; ++a) {
-      detail::Gatherer<D, Kernel, Terms, std::remove_reference_t<Observer>> g(
-          f, kernel, terms, observer, s2, a);
+      detail::Gatherer<D, Kernel, Terms, std::remove_reference_t<Observer>> g(f, kernel, terms, observer, s2, a);
       observer.begin(a);
-      for (const auto nb : stencil) {
-        if (nb < 0)
-          continue;
-        const auto cell = static_cast<std::size_t>(nb);
-        g.candidates(cells.begin(cell), cells.end(cell));
-        g.candidates(cells.halo_begin(cell), cells.halo_end(cell));
+      if (fits) {
+        g.candidates(listed);
+      } else {
+        for (const auto nb : stencil) {
+          if (nb < 0) continue;
+          const auto cell = static_cast<std::size_t>(nb);
+          g.candidates(cells.begin(cell), cells.end(cell));
+          g.candidates(cells.halo_begin(cell), cells.halo_end(cell));
+        }
       }
       g.flush();
       store(static_cast<std::size_t>(a), g.sum.total());
@@ -327,9 +403,8 @@ void pair_loop(const CellList<D> &cells, const FieldView<D> &f,
 /// Reference: every owned a against every particle b in [0, n_total), one
 /// pair at a time in index order, with no blocks and no lanes.
 template <int D, class Kernel, class Terms, class Store>
-void reference_pair_loop(std::size_t n_owned, std::size_t n_total,
-                         const FieldView<D> &f, const Kernel &kernel,
-                         const Terms &terms, Store &&store) {
+void reference_pair_loop(std::size_t n_owned, std::size_t n_total, const FieldView<D>& f, const Kernel& kernel,
+                         const Terms& terms, Store&& store) {
   const double s2 = kernel.support() * kernel.support();
   for (std::size_t a = 0; a < n_owned; ++a) {
     Accumulator<D> acc;
@@ -340,8 +415,7 @@ void reference_pair_loop(std::size_t n_owned, std::size_t n_total,
         g.dx[d] = f.x[d][a] - f.x[d][b];
         g.r2 += g.dx[d] * g.dx[d];
       }
-      if (g.r2 >= s2)
-        continue;
+      if (g.r2 >= s2) continue;
       const double r = std::sqrt(g.r2);
       g.F = kernel.F(r);
       g.W = Terms::needs_W ? kernel.W(r) : 0.0;
@@ -351,7 +425,8 @@ void reference_pair_loop(std::size_t n_owned, std::size_t n_total,
   }
 }
 
-template <int D> FieldView<D> field_view(const ParticleSet<D> &ps) {
+template <int D>
+FieldView<D> field_view(const ParticleSet<D>& ps) {
   FieldView<D> f{};
   for (int d = 0; d < D; ++d) {
     f.x[d] = ps.x(d).data();
@@ -360,11 +435,9 @@ template <int D> FieldView<D> field_view(const ParticleSet<D> &ps) {
   f.rho = ps.rho().data();
   f.p = ps.p().data();
   f.m = ps.m().data();
-  for (int d = 0; d < D; ++d)
-    f.grho[d] = ps.grad_rho(d).data();
-  for (int k = 0; k < D * (D + 1) / 2; ++k)
-    f.L[k] = ps.corr(k).data();
+  for (int d = 0; d < D; ++d) f.grho[d] = ps.grad_rho(d).data();
+  for (int k = 0; k < D * (D + 1) / 2; ++k) f.L[k] = ps.corr(k).data();
   return f;
 }
 
-} // namespace reefsph
+}  // namespace reefsph
