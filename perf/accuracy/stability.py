@@ -21,7 +21,7 @@ Usage (from the project root, a release build):
 
 Problems: dam-break (a/dp = 20, to t = 0.6 s: the surge, the impact on the
 far wall and the run-up, about 10 s a run; the c0 search over the surge
-alone, t <= 0.23 s), reef-a4 and reef-a4 (the preview, dp =
+alone, t <= 0.23 s), reef-a4 (the reef tank's preview, dp =
 10 mm: 1 s of settling and 3 s of case A4's waves, a few minutes a run) and
 flume (tests/scenes/flat-flume.toml: depth 0.14 m, T = 0.85 s, L = 0.867 m,
 H/dp = 8 at H = 0.04 m; 6 s, a few minutes a run; height only).
