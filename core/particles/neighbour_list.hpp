@@ -261,7 +261,8 @@ void pair_loop_recording(const CellList<D>& cells, const FieldView<D>& f, const 
 
 /// Replay a valid list in the recording loop's order and blocks, so the sums
 /// are bitwise that loop's: r, F and (for terms that need it) W evaluated from
-/// `kernel` at the same r^2 as the cell-list loop.
+/// `kernel` at the same r^2 as the cell-list loop, in the loop over the pairs
+/// that takes their terms (Summer::add_evaluating).
 template <int D, class Kernel, class Terms, class Store>
 void list_pair_loop(const NeighbourList<D>& list, std::size_t n_owned, const FieldView<D>& f, const Kernel& kernel,
                     const Terms& terms, Store&& store, Threading threading) {
@@ -273,23 +274,10 @@ void list_pair_loop(const NeighbourList<D>& list, std::size_t n_owned, const Fie
     const int c = list.count(a);
     static_assert(detail::kBlock % NeighbourList<D>::kDecodeGroup == 0, "a block decodes in whole groups");
     alignas(64) std::uint32_t idx[detail::kBlock];
-    alignas(64) double F[detail::kBlock];
-    alignas(64) double W[detail::kBlock];
     for (int k = 0; k < c; k += detail::kBlock) {
       const int m = std::min(detail::kBlock, c - k);
       list.neighbours(a, k, m, idx);
-      for (int j = 0; j < m; ++j) {
-        const std::size_t b = idx[j];
-        double r2 = 0.0;
-        for (int d = 0; d < D; ++d) {
-          const double dx = f.x[d][a] - f.x[d][b];
-          r2 += dx * dx;
-        }
-        const double r = std::sqrt(r2);
-        F[j] = kernel.F(r);
-        if constexpr (Terms::needs_W) W[j] = kernel.W(r);
-      }
-      sum.add(f, a, idx, F, W, m, terms);
+      sum.add_evaluating(f, a, idx, kernel, m, terms);
     }
     store(a, sum.total());
   }

@@ -55,6 +55,51 @@ class Summer {
   /// terms need it) already evaluated.
   void add(const FieldView<D>& f, std::size_t a, const std::uint32_t* b, const double* F, const double* W, int n,
            const Terms& terms) {
+    add_pairs(f, a, b, n, terms, [&](int j, PairGeom<D>& g) {
+      g.F = F[j];
+      g.W = Terms::needs_W ? W[j] : 0.0;
+    });
+  }
+  /// The same with F (and W) evaluated from `kernel` at each pair's r, in the
+  /// loop over the pairs (a replay, which has no r^2 of its own): the values
+  /// the cell-list loop evaluates at the same r^2, so the same sums.
+  template <class Kernel>
+  void add_evaluating(const FieldView<D>& f, std::size_t a, const std::uint32_t* b, const Kernel& kernel, int n,
+                      const Terms& terms) {
+    add_pairs(f, a, b, n, terms, [&](int, PairGeom<D>& g) {
+      const double r = std::sqrt(g.r2);
+      g.F = kernel.F(r);
+      g.W = Terms::needs_W ? kernel.W(r) : 0.0;
+    });
+  }
+  /// The sums: lanes combined as (0 + 1) + (2 + 3).
+  Accumulator<D> total() const {
+    Accumulator<D> acc;
+    auto sum = [&](int c) { return (lane_[c][0] + lane_[c][1]) + (lane_[c][2] + lane_[c][3]); };
+    int c = 0;
+    if constexpr (writes<Terms>(kOutAcc))
+      for (int d = 0; d < D; ++d) acc.a[d] = sum(c++);
+    if constexpr (writes<Terms>(kOutDrho)) acc.drho = sum(c++);
+    if constexpr (writes<Terms>(kOutShepard)) {
+      acc.num = sum(c++);
+      acc.den = sum(c++);
+    }
+    if constexpr (writes<Terms>(kOutGeometry)) {
+      for (int k = 0; k < kSym<D>; ++k) acc.M[k] = sum(c++);
+      for (int d = 0; d < D; ++d) acc.gc[d] = sum(c++);
+      for (int d = 0; d < D; ++d) acc.gr[d] = sum(c++);
+    }
+    if constexpr (writes<Terms>(kOutTensile))
+      for (int d = 0; d < D; ++d) acc.gt[d] = sum(c++);
+    return acc;
+  }
+
+ private:
+  /// The pairs' terms into a block of outputs, then into the lanes;
+  /// kernel(j, g) fills g.F and g.W of pair j from g.r2.
+  template <class KernelValues>
+  [[gnu::always_inline]] inline void add_pairs(const FieldView<D>& f, std::size_t a, const std::uint32_t* b, int n,
+                                               const Terms& terms, KernelValues&& kernel) {
     alignas(64) double out[kOutputs][kBlock + kLanes];
     const int ia = static_cast<int>(a);
     for (int j = 0; j < n; ++j) {
@@ -65,8 +110,7 @@ class Summer {
         g.dx[d] = f.x[d][ia] - f.x[d][ib];
         g.r2 += g.dx[d] * g.dx[d];
       }
-      g.F = F[j];
-      g.W = Terms::needs_W ? W[j] : 0.0;
+      kernel(j, g);
       Accumulator<D> t;
       terms(f, ia, ib, g, t);
       int c = 0;
@@ -93,29 +137,6 @@ class Summer {
       for (int j = 0; j < padded; j += kLanes)
         for (int l = 0; l < kLanes; ++l) lane_[c][l] += out[c][j + l];
   }
-  /// The sums: lanes combined as (0 + 1) + (2 + 3).
-  Accumulator<D> total() const {
-    Accumulator<D> acc;
-    auto sum = [&](int c) { return (lane_[c][0] + lane_[c][1]) + (lane_[c][2] + lane_[c][3]); };
-    int c = 0;
-    if constexpr (writes<Terms>(kOutAcc))
-      for (int d = 0; d < D; ++d) acc.a[d] = sum(c++);
-    if constexpr (writes<Terms>(kOutDrho)) acc.drho = sum(c++);
-    if constexpr (writes<Terms>(kOutShepard)) {
-      acc.num = sum(c++);
-      acc.den = sum(c++);
-    }
-    if constexpr (writes<Terms>(kOutGeometry)) {
-      for (int k = 0; k < kSym<D>; ++k) acc.M[k] = sum(c++);
-      for (int d = 0; d < D; ++d) acc.gc[d] = sum(c++);
-      for (int d = 0; d < D; ++d) acc.gr[d] = sum(c++);
-    }
-    if constexpr (writes<Terms>(kOutTensile))
-      for (int d = 0; d < D; ++d) acc.gt[d] = sum(c++);
-    return acc;
-  }
-
- private:
   static constexpr int kOutputs =
       (writes<Terms>(kOutAcc) ? D : 0) + (writes<Terms>(kOutDrho) ? 1 : 0) + (writes<Terms>(kOutShepard) ? 2 : 0) +
       (writes<Terms>(kOutGeometry) ? kSym<D> + 2 * D : 0) + (writes<Terms>(kOutTensile) ? D : 0);
