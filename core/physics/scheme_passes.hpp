@@ -240,8 +240,6 @@ struct Regulariser {
   ShiftRule rule;
   std::span<double> gx, gy, sx, sy;
   std::span<const double> px, py;
-  bool tensile;    // the shift has the anti-clustering part (delta-plus shifting)
-  double inv_wdp;  // 1 / W(dp), for it
   Regulariser(StepContext& c, const Kernel& kernel)
       : ctx(c),
         k(kernel),
@@ -253,9 +251,7 @@ struct Regulariser {
         sx(c.state.particles.shift(0)),
         sy(c.state.particles.shift(1)),
         px(c.state.particles.x(0)),
-        py(c.state.particles.x(1)),
-        tensile(c.scene.scheme.shifting == ShiftingKind::delta_plus),
-        inv_wdp(1.0 / kernel.W(c.scene.particles.dp)) {}
+        py(c.state.particles.x(1)) {}
   /// acc: particle a's fluid sums of the terms with_shift_sums() appends
   /// (other fields are not read); u: its speed |v^{n+1}|.
   void operator()(std::size_t a, const Accumulator<D>& acc, double u) const {
@@ -267,9 +263,8 @@ struct Regulariser {
     if (ctx.scene.scheme.shifting == ShiftingKind::none) return;
     // The shift and the surface test see the wall images: a wall is not a
     // free surface, and does not draw particles into it.
-    const TermList<D, RenormalisationSums<D>> plain{};
-    const Accumulator<D> sums = tensile ? with_ghosts(ctx, k, append(plain, AntiClusteringSum<D>{inv_wdp}), a, acc)
-                                        : with_ghosts(ctx, k, plain, a, acc);
+    Accumulator<D> sums;
+    with_shift_sums(ctx, k, TermList<D>{}, [&](const auto& terms) { sums = with_ghosts(ctx, k, terms, a, acc); });
     Vec2 dr = particle_shift(rule, sums, renormalise(sums.M), u * ctx.dt);
     if (!ctx.walls.empty()) {
       const Vec2 xa(px[a], py[a]);
