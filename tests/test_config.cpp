@@ -315,15 +315,24 @@ TEST(Config, AutoSoundSpeedIsTenTimesTheFastestFlow) {
   EXPECT_NE(e.find("a number or \"auto\""), std::string::npos) << e;
 }
 
-// time.dt_factor = "auto" takes the scheme's factor: 2.5 times or more below
-// the largest its dam break survives in the stability map (conventional
-// 0.25, improved 0.775, delta-plus 0.875; perf/accuracy/README.md) and no
+// time.dt_factor = "auto" takes the scheme's factor on its integrator: 2.5
+// times or more below the largest its dam break survives in the stability
+// map (conventional 0.25; improved 0.775, delta-plus 0.875 on symplectic
+// Euler, 0.2125 and 0.4375 on the leap-frog; perf/accuracy/README.md) and no
 // larger than the standing wave's accuracy allows (delta-plus loses 0.95% per
 // period at 0.2, 1.11% at 0.3).
 TEST(Config, AutoTimeStepFactorIsTheSchemesOwn) {
-  for (const auto& [name, factor] : {std::pair{"conventional", 0.1}, {"improved", 0.2}, {"delta-plus", 0.2}}) {
+  struct Case {
+    const char* name;
+    const char* integrator;  // nullptr: the scheme's default
+    double factor;
+  };
+  for (const auto& [name, integrator, factor] :
+       {Case{"conventional", nullptr, 0.1}, Case{"improved", nullptr, 0.2}, Case{"delta-plus", nullptr, 0.2},
+        Case{"improved", "leap-frog", 0.08}, Case{"delta-plus", "leap-frog", 0.175}}) {
     Config c = Config::from_string(kMinimal, "my.toml");
     c.set(std::string("scheme.name=") + name);
+    if (integrator) c.set(std::string("scheme.integrator=") + integrator);
     c.set("time.dt_factor=auto");
     const Scene s = read_scene(c);
     EXPECT_TRUE(s.time.dt_factor_auto) << name;

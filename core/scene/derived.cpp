@@ -79,24 +79,33 @@ void resolve_auto_c0(Scene& sc) {
 
 void resolve_auto_dt_factor(Scene& sc) {
   // The stability map's dam break (a/dp = 20 to the run-up, t = 0.6 s): the
-  // largest factor each scheme survives, and the standing wave's loss per
-  // period against the factor (delta-plus: 0.99 / 0.95 / 1.11 / 1.17% at
-  // 0.1 / 0.2 / 0.3 / 0.4), both in perf/accuracy.
+  // largest factor each scheme survives on each integrator, and the standing
+  // wave's loss per period against the factor (delta-plus: 0.99 / 0.95 /
+  // 1.11 / 1.17% at 0.1 / 0.2 / 0.3 / 0.4), both in perf/accuracy. The
+  // leap-frog carries the improved and delta-plus schemes about half as far
+  // as symplectic Euler (0.2125 and 0.4375 against 0.775 and 0.875), so its
+  // factors are its own, 2.5 times or more below those.
+  const bool leap_frog = sc.scheme.integrator == IntegratorKind::leap_frog;
   switch (sc.scheme.name) {
     case SchemeKind::conventional:
       sc.time.dt_factor = 0.1;
       sc.time.dt_factor_basis = "the conventional scheme's leap-frog survives 0.25 in the dam break: 0.1 (eq. 11)";
       break;
     case SchemeKind::improved:
-      sc.time.dt_factor = 0.2;
+      sc.time.dt_factor = leap_frog ? 0.08 : 0.2;
       sc.time.dt_factor_basis =
-          "the improved scheme survives 0.775 in the dam break, and a standing wave decays alike at 0.1 and 0.2: 0.2";
+          leap_frog ? "the improved scheme on the leap-frog survives 0.2125 in the dam break (0.775 on symplectic "
+                      "Euler): 0.08"
+                    : "the improved scheme survives 0.775 in the dam break, and a standing wave decays alike at 0.1 "
+                      "and 0.2: 0.2";
       break;
     case SchemeKind::delta_plus:
-      sc.time.dt_factor = 0.2;
+      sc.time.dt_factor = leap_frog ? 0.175 : 0.2;
       sc.time.dt_factor_basis =
-          "delta-plus survives 0.875 in the dam break, waves 0.35 but not 0.4; a standing wave loses 0.95% per "
-          "period at 0.2, 1.11% at 0.3: 0.2";
+          leap_frog ? "delta-plus on the leap-frog survives 0.4375 in the dam break (0.875 on symplectic Euler): "
+                      "0.175"
+                    : "delta-plus survives 0.875 in the dam break, waves 0.35 but not 0.4; a standing wave loses "
+                      "0.95% per period at 0.2, 1.11% at 0.3: 0.2";
       break;
   }
 }

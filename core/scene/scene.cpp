@@ -38,9 +38,10 @@ const std::vector<Key<TimeParams>>& TimeParams::keys() {
           "eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g)); the paper's rule is 0.1. Delta-plus carries a standing "
           "wave alike at 0.1 and 0.2, and survives 0.875 in the dam break, but waves fail between 0.35 and 0.4 (a "
           "standing wave and the long flume turn to noise at 0.4; perf/accuracy). `\"auto\"`: the "
-          "scheme's own, 2.5 times or more below the largest factor its dam break survives and no larger than the "
-          "standing wave's accuracy allows: 0.2 for delta-plus and the improved scheme (they survive 0.875 and "
-          "0.775), 0.1 for the conventional one (0.25); `reefsph check` prints the value and its basis"),
+          "scheme's own on its integrator, 2.5 times or more below the largest factor its dam break survives and "
+          "no larger than the standing wave's accuracy allows: 0.2 for delta-plus and the improved scheme on "
+          "symplectic Euler (they survive 0.875 and 0.775), 0.175 and 0.08 on the leap-frog (0.4375 and 0.2125), "
+          "0.1 for the conventional one (0.25); `reefsph check` prints the value and its basis"),
   };
   return k;
 }

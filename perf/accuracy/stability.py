@@ -17,7 +17,10 @@ For each scheme, on a fixed run of one problem:
 
 Usage (from the project root, a release build):
   /usr/bin/python3 perf/accuracy/stability.py PROBLEM [--schemes S...] [--what dt c0 height]
-        [--bin reefsph] [--work DIR] [--csv FILE] [--threads N]
+        [--bin reefsph] [--work DIR] [--csv FILE] [--threads N] [--dt-from F]
+
+A scheme is a scheme.name, or NAME+INTEGRATOR for it on another
+integrator than its default (delta-plus+leap-frog).
 
 Problems: dam-break (a/dp = 20, to t = 0.6 s: the surge, the impact on the
 far wall and the run-up, about 10 s a run; the c0 search over the surge
@@ -60,13 +63,23 @@ COLUMNS = ["problem", "scheme", "parameter", "value", "outcome", "max_density_er
            "code_version", "detail"]
 
 
+def scheme_sets(scheme):
+    """The --set arguments of a scheme label: NAME, or NAME+INTEGRATOR for a
+    scheme on the other integrator (delta-plus+leap-frog)."""
+    name, _, integrator = scheme.partition("+")
+    sets = ["--set", f"scheme.name={name}"]
+    if integrator:
+        sets += ["--set", f"scheme.integrator={integrator}"]
+    return sets
+
+
 def one_run(a, problem, scheme, key, value):
     """Run once; (survived, max density error, row)."""
     prob = PROBLEMS[problem]
     out = os.path.join(a.work, f"{problem}-{scheme}-{key}-{value:g}")
     shutil.rmtree(out, ignore_errors=True)
     cmd = [a.bin, "run", prob["scene"], "--quiet", "--threads", str(a.threads), "--out", out,
-           "--set", f"scheme.name={scheme}", "--set", f"{key}={value}"]
+           *scheme_sets(scheme), "--set", f"{key}={value}"]
     for s in prob.get("c0_sets", prob["sets"]) if key == "fluid.c0" else prob["sets"]:
         cmd += ["--set", s]
     r = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
@@ -134,6 +147,9 @@ def main():
     ap.add_argument("--work", default=os.path.join(HERE, "runs", "stability"))
     ap.add_argument("--csv", default=os.path.join(HERE, "results", "stability.csv"))
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--dt-from", type=float, default=None, metavar="F",
+                    help="start the time-step ladder at F instead of its first rung (for a scheme known to survive "
+                         "F, saving the smallest and dearest steps; the first rung run must survive)")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     os.makedirs(os.path.dirname(os.path.abspath(a.csv)), exist_ok=True)
@@ -149,7 +165,8 @@ def main():
 
         for scheme in a.schemes:
             if "dt" in a.what:
-                lo, hi = search(a, a.problem, scheme, "time.dt_factor", DT_LADDER, lambda ok, e: ok, 0.05, write)
+                ladder = [v for v in DT_LADDER if a.dt_from is None or v >= a.dt_from]
+                lo, hi = search(a, a.problem, scheme, "time.dt_factor", ladder, lambda ok, e: ok, 0.05, write)
                 write({"problem": a.problem, "scheme": scheme, "parameter": "time.dt_factor", "value": lo,
                        "outcome": "limit", "detail": f"largest surviving factor; {beyond(hi, 'failed')}"})
             if "c0" in a.what:
@@ -170,7 +187,7 @@ def main():
 def wavelength(a, scheme):
     """The scene's wavelength (reefsph check)."""
     prob = PROBLEMS[a.problem]
-    cmd = [a.bin, "check", prob["scene"], "--set", f"scheme.name={scheme}"]
+    cmd = [a.bin, "check", prob["scene"], *scheme_sets(scheme)]
     for s in prob["sets"]:
         cmd += ["--set", s]
     out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
