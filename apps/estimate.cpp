@@ -88,10 +88,13 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
   cal["rates"] = nlohmann::json::array();
   std::vector<int> thread_counts{1};
   if (threads > 1) thread_counts.push_back(threads);
-  // Each scheme as it runs by default, and delta-plus with the leap-frog
-  // (rate_key names them).
-  const std::array<std::pair<const char*, const char*>, 4> schemes{
-      {{"improved", nullptr}, {"conventional", nullptr}, {"delta-plus", nullptr}, {"delta-plus", "leap-frog"}}};
+  // Each scheme as it runs by default, and delta-plus on both integrators
+  // (rate_key names them: "delta-plus" is symplectic Euler's, as in
+  // calibrations written before the leap-frog became its default).
+  const std::array<std::pair<const char*, const char*>, 4> schemes{{{"improved", nullptr},
+                                                                    {"conventional", nullptr},
+                                                                    {"delta-plus", "symplectic-euler"},
+                                                                    {"delta-plus", "leap-frog"}}};
   for (const auto& [name, integrator] : schemes)
     for (const double h : {1.25, 2.5})
       for (const int t : thread_counts) {

@@ -2,8 +2,9 @@
 # Do two builds give bitwise the same results? Short runs of every scheme
 # (the dam break, the reef tank with its wall images, wave maker and gauges,
 # the standing wave with the gradient correction; delta-plus on the leap-frog
-# and with delta-plus's shift), one and two threads, with
-# each binary; every row of the CSV files and every dataset of the HDF5 files
+# and with delta-plus's shift), one and two threads, each integrator named
+# (delta-plus's default moved from symplectic Euler to the leap-frog on
+# 2026-12-22: binaries on either side of that compare), with each binary; every row of the CSV files and every dataset of the HDF5 files
 # (snapshots and the final checkpoint) must be equal to the bit. Wall times
 # and versions live in run.json, which is not compared, and in the
 # checkpoint's metadata, compared without them (and its wall-clock times).
@@ -71,12 +72,13 @@ EOF
 scenes=$here/scenes
 run dam-break-improved 1 dam-break scheme.name=improved time.end=0.05
 run dam-break-conventional 1 dam-break scheme.name=conventional time.end=0.05
-run dam-break-delta-plus 2 dam-break scheme.name=delta-plus time.end=0.05
-run reef-tank-delta-plus 1 reef-tank settle.time=0.01 time.end=0.03
-run reef-tank-delta-plus-2threads 2 reef-tank settle.time=0.01 time.end=0.03
+run dam-break-delta-plus 2 dam-break scheme.name=delta-plus scheme.integrator=symplectic-euler time.end=0.05
+run reef-tank-delta-plus 1 reef-tank scheme.integrator=symplectic-euler settle.time=0.01 time.end=0.03
+run reef-tank-delta-plus-2threads 2 reef-tank scheme.integrator=symplectic-euler settle.time=0.01 time.end=0.03
 run reef-tank-improved 2 reef-tank scheme.name=improved particles.h_over_dp=1.5 settle.time=0.01 time.end=0.03
 run reef-tank-leap-frog 2 reef-tank scheme.integrator=leap-frog settle.time=0.01 time.end=0.03
-run reef-tank-anti-clustering 1 reef-tank scheme.shifting=delta-plus settle.time=0.01 time.end=0.03
+run reef-tank-anti-clustering 1 reef-tank scheme.integrator=symplectic-euler scheme.shifting=delta-plus \
+  settle.time=0.01 time.end=0.03
 run reef-tank-leap-frog-anti-clustering 1 reef-tank scheme.integrator=leap-frog scheme.shifting=delta-plus \
   settle.time=0.01 time.end=0.03
 run standing-wave-corrected 2 "$scenes/standing-wave.toml" scheme.name=delta-plus scheme.gradient_correction=surface \

@@ -147,12 +147,14 @@ set(MPI_SCENE_dam-break-delta-plus dam-break)
 # their particles (and through a checkpoint, restart_conventional below).
 set(MPI_SETS_dam-break-conventional ${MPI_SETS_dam-break} --set scheme.name=conventional)
 set(MPI_SCENE_dam-break-conventional dam-break)
-# The reef tank with scheme.integrator = "leap-frog": delta-plus's shift,
-# Fourtakas' diffusion and the wall images in one fused pass, the half-step
-# columns carried across slab boundaries.
-set(MPI_SETS_reef-tank-leap-frog ${MPI_SETS_reef-tank} --set scheme.integrator=leap-frog)
-set(MPI_SCENE_reef-tank-leap-frog reef-tank)
-foreach(scene dam-break reef-tank dam-break-delta-plus dam-break-conventional reef-tank-leap-frog)
+# The reef tank runs delta-plus on the leap-frog (its shift, Antuono's
+# diffusion with the step before's gradients and the wall images in one
+# fused pass, the half-step columns carried across slab boundaries); the
+# same on symplectic Euler: two passes, the second replaying the recorded
+# pairs.
+set(MPI_SETS_reef-tank-symplectic-euler ${MPI_SETS_reef-tank} --set scheme.integrator=symplectic-euler)
+set(MPI_SCENE_reef-tank-symplectic-euler reef-tank)
+foreach(scene dam-break reef-tank dam-break-delta-plus dam-break-conventional reef-tank-symplectic-euler)
   set(builtin ${scene})
   if(DEFINED MPI_SCENE_${scene})
     set(builtin ${MPI_SCENE_${scene}})
@@ -205,15 +207,16 @@ add_test(NAME restart_conventional
                  "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:reefsph> resume '${MPI_RUNS}/dam-break-conventional/restart_conventional' --threads 1 --quiet"
                  ${MPI_LAUNCH} 2 --oversubscribe $<TARGET_FILE:reefsph> run dam-break ${MPI_SETS_dam-break-conventional}
                  --quiet --threads 1 --stop-after-steps 400 --out "${MPI_RUNS}/dam-break-conventional/restart_conventional")
-# The leap-frog with Antuono's diffusion carries the step before's density
-# gradient through the checkpoint too (stopped at step 150 of 300 on two
-# ranks, resumed on three).
-add_test(NAME restart_leap_frog
-         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/stop_and_resume.sh" exit4 "${MPI_RUNS}/reef-tank-leap-frog/restart_leap_frog"
-                 "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:reefsph> resume '${MPI_RUNS}/reef-tank-leap-frog/restart_leap_frog' --threads 1 --quiet"
-                 ${MPI_LAUNCH} 2 --oversubscribe $<TARGET_FILE:reefsph> run reef-tank ${MPI_SETS_reef-tank-leap-frog}
-                 --quiet --threads 1 --stop-after-steps 150 --out "${MPI_RUNS}/reef-tank-leap-frog/restart_leap_frog")
-set_tests_properties(restart_settle restart_np2_np3 restart_conventional restart_leap_frog PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}"
+# The reef tank's restarts above run its default, delta-plus on the
+# leap-frog (half-step columns and the step before's density gradient
+# through the checkpoint); the same on symplectic Euler (stopped at step 150
+# of 300 on two ranks, resumed on three).
+add_test(NAME restart_symplectic_euler
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/stop_and_resume.sh" exit4 "${MPI_RUNS}/reef-tank-symplectic-euler/restart_symplectic_euler"
+                 "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:reefsph> resume '${MPI_RUNS}/reef-tank-symplectic-euler/restart_symplectic_euler' --threads 1 --quiet"
+                 ${MPI_LAUNCH} 2 --oversubscribe $<TARGET_FILE:reefsph> run reef-tank ${MPI_SETS_reef-tank-symplectic-euler}
+                 --quiet --threads 1 --stop-after-steps 150 --out "${MPI_RUNS}/reef-tank-symplectic-euler/restart_symplectic_euler")
+set_tests_properties(restart_settle restart_np2_np3 restart_conventional restart_symplectic_euler PROPERTIES FIXTURES_SETUP mpi_runs ENVIRONMENT "${MPI_ENV}"
                                                                TIMEOUT ${timeout_300} PROCESSORS 3 LABELS mpi)
 set_tests_properties(restart_sigterm PROPERTIES FIXTURES_SETUP mpi_runs TIMEOUT ${timeout_300} PROCESSORS 2 LABELS mpi
                                                 ENVIRONMENT OMP_WAIT_POLICY=passive)

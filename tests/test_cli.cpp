@@ -146,7 +146,7 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
     return std::pair{toml::parse(r.output), r.output};
   };
   {
-    auto [t, out] = estimate("");
+    auto [t, out] = estimate("--set scheme.integrator=symplectic-euler");
     const double ps = t["estimate"]["particle_steps"].value<double>().value();
     EXPECT_EQ(ps, static_cast<double>(t["derived"]["particles"].value<long>().value()) *
                       static_cast<double>(t["estimate"]["steps"].value<long>().value()));
@@ -168,18 +168,21 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
     EXPECT_EQ(out.find("of its height before the last gauge"), std::string::npos) << out;
   }
   {
-    auto [t, out] = estimate("--set particles.h_over_dp=1.75");
+    auto [t, out] = estimate("--set particles.h_over_dp=1.75 --set scheme.integrator=symplectic-euler");
     const double frac = (1.75 * 1.75 - 1.5 * 1.5) / (2.0 * 2.0 - 1.5 * 1.5);
     const double ps = t["estimate"]["particle_steps"].value<double>().value();
     const double want = ps * (0.5e-6 + frac * 0.5e-6);
     EXPECT_NEAR(t["estimate"]["wall_seconds"].value<double>().value(), want, 1e-9 * want);
   }
   {
-    // Delta-plus with the leap-frog has rates of its own (calibrate measures
-    // both integrators); the improved scheme with it has none here.
-    auto [t, out] = estimate("--set scheme.integrator=leap-frog");
-    const double ps = t["estimate"]["particle_steps"].value<double>().value();
-    EXPECT_NEAR(t["estimate"]["wall_seconds"].value<double>().value(), ps * 0.25e-6, 1e-9 * ps * 0.25e-6);
+    // Delta-plus with the leap-frog (its default, the reef tank's) has rates
+    // of its own (calibrate measures both integrators); the improved scheme
+    // with it has none here.
+    for (const std::string sets : {"", "--set scheme.integrator=leap-frog"}) {
+      auto [t, out] = estimate(sets);
+      const double ps = t["estimate"]["particle_steps"].value<double>().value();
+      EXPECT_NEAR(t["estimate"]["wall_seconds"].value<double>().value(), ps * 0.25e-6, 1e-9 * ps * 0.25e-6) << sets;
+    }
     auto [u, out2] = estimate("--set scheme.name=improved --set scheme.integrator=leap-frog");
     EXPECT_NE(out2.find("no rate for improved+leap-frog"), std::string::npos) << out2;
   }

@@ -119,9 +119,19 @@ TEST(Config, IntegratorChoices) {
   EXPECT_EQ(s.scheme.density_diffusion, DiffusionKind::antuono);
   EXPECT_EQ(s.scheme.shifting, ShiftingKind::lind);
   EXPECT_FALSE(s.scheme.records_pairs());
+  // Delta-plus runs on the leap-frog unless it asks for the gradient
+  // correction, which needs symplectic Euler; the improved scheme on the
+  // paper's symplectic Euler.
   Config d = Config::from_string(kMinimal, "my.toml");
   d.set("scheme.name=delta-plus");
-  EXPECT_EQ(read_scene(d).scheme.integrator, IntegratorKind::symplectic_euler);
+  EXPECT_EQ(read_scene(d).scheme.integrator, IntegratorKind::leap_frog);
+  Config g = Config::from_string(kMinimal, "my.toml");
+  g.set("scheme.name=delta-plus");
+  g.set("scheme.gradient_correction=all");
+  EXPECT_EQ(read_scene(g).scheme.integrator, IntegratorKind::symplectic_euler);
+  Config i = Config::from_string(kMinimal, "my.toml");
+  i.set("scheme.name=improved");
+  EXPECT_EQ(read_scene(i).scheme.integrator, IntegratorKind::symplectic_euler);
   Config k = Config::from_string(kMinimal, "my.toml");
   k.set("scheme.name=conventional");
   EXPECT_EQ(read_scene(k).scheme.integrator, IntegratorKind::leap_frog);
@@ -324,12 +334,12 @@ TEST(Config, AutoSoundSpeedIsTenTimesTheFastestFlow) {
 TEST(Config, AutoTimeStepFactorIsTheSchemesOwn) {
   struct Case {
     const char* name;
-    const char* integrator;  // nullptr: the scheme's default
+    const char* integrator;  // nullptr: the scheme's default (delta-plus: the leap-frog)
     double factor;
   };
   for (const auto& [name, integrator, factor] :
-       {Case{"conventional", nullptr, 0.1}, Case{"improved", nullptr, 0.2}, Case{"delta-plus", nullptr, 0.2},
-        Case{"improved", "leap-frog", 0.08}, Case{"delta-plus", "leap-frog", 0.175}}) {
+       {Case{"conventional", nullptr, 0.1}, Case{"improved", nullptr, 0.2}, Case{"delta-plus", nullptr, 0.175},
+        Case{"improved", "leap-frog", 0.08}, Case{"delta-plus", "symplectic-euler", 0.2}}) {
     Config c = Config::from_string(kMinimal, "my.toml");
     c.set(std::string("scheme.name=") + name);
     if (integrator) c.set(std::string("scheme.integrator=") + integrator);

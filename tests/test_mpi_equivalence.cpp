@@ -12,11 +12,14 @@
 //   boundaries both ways as the surge spreads;
 // - the reef tank at the preview resolution (17,887 particles), 0.015 s of
 //   settling and 0.06 s with the paddle live (500 steps), balanced slabs;
-// - the same dam break with scheme.name = "delta-plus": particle shifting
-//   (near walls and the free surface), Antuono's diffusion, whose density
-//   gradients cross slab boundaries through a halo refresh;
-// - the reef tank with scheme.integrator = "leap-frog": one fused pass with
-//   the shift and Fourtakas' diffusion, half-step columns that migrate.
+//   its scheme, delta-plus, runs on the leap-frog: one fused pass with the
+//   shift and Antuono's diffusion, half-step columns that migrate;
+// - the same dam break with scheme.name = "delta-plus" (on symplectic Euler,
+//   for its gradient correction): particle shifting (near walls and the
+//   free surface), Antuono's diffusion, whose density gradients cross slab
+//   boundaries through a halo refresh;
+// - the reef tank with scheme.integrator = "symplectic-euler": two passes,
+//   the second replaying the recorded pairs.
 //
 // Why bitwise is the right tolerance: a cell is wholly owned or wholly halo on
 // any rank, the cell sort orders each cell by global id, so every neighbour
@@ -140,7 +143,7 @@ TEST_P(Equivalence, SameParticlesDiagnosticsAndGaugesAsOneProcess) {
 std::vector<Case> cases() {
   std::vector<Case> v;
   for (const char* scene :
-       {"dam-break", "reef-tank", "dam-break-delta-plus", "dam-break-conventional", "reef-tank-leap-frog"})
+       {"dam-break", "reef-tank", "dam-break-delta-plus", "dam-break-conventional", "reef-tank-symplectic-euler"})
     for (int k = 1; k <= 4; ++k)
       for (int t = 1; t <= 2; ++t) v.push_back({scene, k, t});
   return v;
@@ -158,10 +161,10 @@ INSTANTIATE_TEST_SUITE_P(Runs, Equivalence, ::testing::ValuesIn(cases()), [](con
 // checkpoint holds every carried column at full precision and the cell sort
 // restores the storage order from the particles alone, so nothing is
 // approximated; any difference is a lost or stale piece of state.
-// The reef tank's restarts, the conventional scheme's (its leap-frog
-// carries half-step columns through the checkpoint) on the dam break, and
-// the reef tank's with delta-plus on the leap-frog (half-step columns and
-// the step before's density gradient).
+// The reef tank's restarts (its delta-plus on the leap-frog: half-step
+// columns and the step before's density gradient through the checkpoint),
+// the conventional scheme's on the dam break (its leap-frog's half-step
+// columns), and the reef tank's on symplectic Euler.
 class Restart : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
 
 TEST_P(Restart, ResumedRunEqualsTheUninterruptedOne) {
@@ -181,7 +184,7 @@ INSTANTIATE_TEST_SUITE_P(Runs, Restart,
                                            std::pair{"reef-tank", "restart_sigterm"},
                                            std::pair{"reef-tank", "restart_extend"},
                                            std::pair{"dam-break-conventional", "restart_conventional"},
-                                           std::pair{"reef-tank-leap-frog", "restart_leap_frog"}),
+                                           std::pair{"reef-tank-symplectic-euler", "restart_symplectic_euler"}),
                          [](const auto& param_info) { return param_info.param.second; });
 
 // balance.csv over both invocations of a resumed run: the rows the first

@@ -182,7 +182,7 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
   std::size_t improved = 0, delta_plus = 0, corrected = 0, conventional = 0, leap_frog = 0;
   EXPECT_EQ(columns({"scheme.name=improved"}, improved), 11);
   EXPECT_EQ(columns({"scheme.name=conventional"}, conventional), 13);
-  EXPECT_EQ(columns({"scheme.name=delta-plus"}, delta_plus), 14);
+  EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.integrator=symplectic-euler"}, delta_plus), 14);
   EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.gradient_correction=all"}, corrected), 17);
   // Delta-plus with the leap-frog: its half-step columns, and no recorded
   // pairs, which the estimate of a run's peak leaves out (2 bytes a pair).
@@ -193,7 +193,9 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
   EXPECT_LT(pair_and_image_bytes_per_particle(
                 builtin("dam-break", {"scheme.name=delta-plus", kernel, "scheme.integrator=leap-frog"})) +
                 pairs,
-            pair_and_image_bytes_per_particle(builtin("dam-break", {"scheme.name=delta-plus", kernel})) + 1.0);
+            pair_and_image_bytes_per_particle(
+                builtin("dam-break", {"scheme.name=delta-plus", kernel, "scheme.integrator=symplectic-euler"})) +
+                1.0);
   EXPECT_LT(improved, delta_plus);
   EXPECT_LT(delta_plus, corrected);
 }

@@ -109,10 +109,12 @@ struct Choices<IntegratorKind> {
       Choice<IntegratorKind>{IntegratorKind::leap_frog, "leap-frog",
                              "one pair pass a step for forces and continuity together, half-step velocity and "
                              "density carried (SPHysics' leap-frog, the conventional scheme's): no pairs are "
-                             "recorded. With \"improved\" or \"delta-plus\" an option, not in the paper: "
-                             "Antuono's diffusion then reads the neighbours' density gradients of the step "
-                             "before (carried with the particles), and the gradient correction, which needs a "
-                             "pass before the one that uses it, is not available."}};
+                             "recorded. Not in the paper with \"improved\" (an option there) or \"delta-plus\" "
+                             "(its default: the same waves as symplectic Euler for 1.2 to 1.3 times fewer "
+                             "seconds, perf/speed.md): Antuono's diffusion then reads the neighbours' density "
+                             "gradients of the step before (carried with the particles), and the gradient "
+                             "correction, which needs a pass before the one that uses it, is not available. Its "
+                             "stable step is about half symplectic Euler's in the dam break (perf/accuracy)."}};
 };
 template <>
 struct Choices<ShepardCorrection> {

@@ -15,15 +15,6 @@ const std::vector<Key<SchemeParams>>& SchemeParams::keys() {
   using P = SchemeParams;
   static const std::vector<Key<P>> k{
       choice<P>("name", &P::name, SchemeKind::improved, "the scheme:"),
-      choice<P>("integrator", &P::integrator,
-                Default<IntegratorKind, P>::derived(
-                    "`\"leap-frog\"` (conventional), `\"symplectic-euler\"` (improved, delta-plus)",
-                    [](const P& p) {
-                      return p.name == SchemeKind::conventional ? IntegratorKind::leap_frog
-                                                                : IntegratorKind::symplectic_euler;
-                    }),
-                "the time integrator (core/physics/integrators.hpp); the conventional scheme takes only "
-                "\"leap-frog\":"),
       // Shepard smoothing: every 20 steps in the improved scheme (the
       // paper's sec. 2.2), off by default in the conventional one.
       integer<P>("shepard_interval", &P::shepard_interval,
@@ -76,6 +67,25 @@ const std::vector<Key<SchemeParams>>& SchemeParams::keys() {
                 "with `gradient_correction = \"surface\"`: how far below the still-water level (the highest "
                 "`surface` of the [[water]] regions) particles are corrected; required there. A linear wave's "
                 "kinetic energy falls as exp(-2 k z) with depth z: half a wavelength holds 99.8% of it"),
+      // After gradient_correction, which delta-plus's default depends on.
+      choice<P>("integrator", &P::integrator,
+                Default<IntegratorKind, P>::derived(
+                    "`\"symplectic-euler\"` (improved, the paper's), `\"leap-frog\"` (conventional, the paper's; "
+                    "delta-plus, unless `gradient_correction` is set)",
+                    [](const P& p) {
+                      switch (p.name) {
+                        case SchemeKind::improved:
+                          return IntegratorKind::symplectic_euler;
+                        case SchemeKind::delta_plus:
+                          return p.gradient_correction == GradientCorrection::none ? IntegratorKind::leap_frog
+                                                                                   : IntegratorKind::symplectic_euler;
+                        case SchemeKind::conventional:
+                          break;
+                      }
+                      return IntegratorKind::leap_frog;
+                    }),
+                "the time integrator (core/physics/integrators.hpp); the conventional scheme takes only "
+                "\"leap-frog\":"),
   };
   return k;
 }
