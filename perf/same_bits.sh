@@ -4,8 +4,9 @@
 # the standing wave with the gradient correction; delta-plus on the leap-frog
 # and with delta-plus's shift), one and two threads, each integrator named
 # (delta-plus's default moved from symplectic Euler to the leap-frog on
-# 2026-12-22: binaries on either side of that compare), with each binary; every row of the CSV files and every dataset of the HDF5 files
-# (snapshots and the final checkpoint) must be equal to the bit. Wall times
+# 2026-12-22: binaries on either side of that compare), with each binary;
+# every row of the CSV files and every dataset of the HDF5 files (snapshots
+# and the final checkpoint) must be equal to the bit. Wall times
 # and versions live in run.json, which is not compared, and in the
 # checkpoint's metadata, compared without them (and its wall-clock times).
 #

@@ -36,8 +36,10 @@ const std::vector<Key<TimeParams>>& TimeParams::keys() {
           Default<double, P>::from_scene("`0.2` (delta-plus), `0.1` (the paper's schemes)"), {0.0, 1.0, true, false},
           "",
           "eq. (11): dt = dt_factor * min(h/c0, sqrt(h/g)); the paper's rule is 0.1. Delta-plus carries a standing "
-          "wave alike at 0.1 and 0.2, and survives 0.875 in the dam break, but waves fail between 0.35 and 0.4 (a "
-          "standing wave and the long flume turn to noise at 0.4; perf/accuracy). `\"auto\"`: the "
+          "wave alike at 0.1 and 0.2; on symplectic Euler it survives 0.875 in the dam break, but waves fail "
+          "between 0.35 and 0.4 (a standing wave and the long flume turn to noise at 0.4) and the reef tank past "
+          "0.525; on the leap-frog, its default, the dam break past 0.4375 and the reef tank past 0.4 "
+          "(perf/accuracy). `\"auto\"`: the "
           "scheme's own on its integrator, 2.5 times or more below the largest factor its dam break survives and "
           "no larger than the standing wave's accuracy allows: 0.2 for delta-plus and the improved scheme on "
           "symplectic Euler (they survive 0.875 and 0.775), 0.175 and 0.08 on the leap-frog (0.4375 and 0.2125), "
