@@ -16,8 +16,9 @@
 namespace reefsph {
 
 namespace detail {
-constexpr double ipow(double x, int n) {
-  double r = 1.0;
+template <class R>
+constexpr R ipow(R x, int n) {
+  R r = 1;
   for (int i = 0; i < n; ++i) r *= x;
   return r;
 }
@@ -40,11 +41,13 @@ struct WendlandC2 {
   constexpr double alpha() const { return a0; }
   constexpr double support() const { return 2.0 * h; }
 
-  /// W(r); zero outside the support.
-  constexpr double W(double r) const {
-    const double q = r * inv_h;
-    const double t = std::max(0.0, 1.0 - 0.5 * q);  // 0 beyond the support: no branch
-    return a0 * detail::ipow(t, 4) * (2.0 * q + 1.0);
+  /// W(r); zero outside the support. R: the arithmetic's precision (the
+  /// single-precision pair loop evaluates the kernel in float).
+  template <class R>
+  constexpr R W(R r) const {
+    const R q = r * R(inv_h);
+    const R t = std::max(R(0), R(1) - R(0.5) * q);  // 0 beyond the support: no branch
+    return R(a0) * detail::ipow(t, 4) * (R(2) * q + R(1));
   }
   /// dW/dr = alpha/h * (-5 q (1 - q/2)^3).
   constexpr double dWdr(double r) const {
@@ -54,10 +57,11 @@ struct WendlandC2 {
     return a0 * inv_h * (-5.0 * q * t * t * t);
   }
   /// (dW/dr)/r, finite at r = 0: grad_a W_ab = F(r) * (r_a - r_b).
-  constexpr double F(double r) const {
-    const double q = r * inv_h;
-    const double t = std::max(0.0, 1.0 - 0.5 * q);
-    return a2 * (-5.0 * t * t * t);
+  template <class R>
+  constexpr R F(R r) const {
+    const R q = r * R(inv_h);
+    const R t = std::max(R(0), R(1) - R(0.5) * q);
+    return R(a2) * (R(-5) * t * t * t);
   }
 };
 
@@ -79,12 +83,13 @@ struct CubicSpline {
 
   // W and F evaluate both pieces and select, so that loops calling them
   // vectorise; the values are those of the piecewise formulas.
-  constexpr double W(double r) const {
-    const double q = r * inv_h;
-    const double t = std::max(0.0, 2.0 - q);
-    const double inner = a0 * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    const double outer = a0 * 0.25 * t * t * t;
-    return q <= 1.0 ? inner : outer;
+  template <class R>
+  constexpr R W(R r) const {
+    const R q = r * R(inv_h);
+    const R t = std::max(R(0), R(2) - q);
+    const R inner = R(a0) * (R(1) - R(1.5) * q * q + R(0.75) * q * q * q);
+    const R outer = R(a0) * R(0.25) * t * t * t;
+    return q <= R(1) ? inner : outer;
   }
   constexpr double dWdr(double r) const {
     const double q = r * inv_h;
@@ -95,12 +100,13 @@ struct CubicSpline {
   }
   /// (dW/dr)/r. The cubic spline's gradient at r -> 0 is -3 alpha/h^2 * r/r:
   /// finite, so F is finite too.
-  constexpr double F(double r) const {
-    const double q = r * inv_h;
-    const double t = std::max(0.0, 2.0 - q);
-    const double inner = a2 * (-3.0 + 2.25 * q);
-    const double outer = a2 * (-0.75 * t * t / std::max(q, 1.0));
-    return q <= 1.0 ? inner : outer;
+  template <class R>
+  constexpr R F(R r) const {
+    const R q = r * R(inv_h);
+    const R t = std::max(R(0), R(2) - q);
+    const R inner = R(a2) * (R(-3) + R(2.25) * q);
+    const R outer = R(a2) * (R(-0.75) * t * t / std::max(q, R(1)));
+    return q <= R(1) ? inner : outer;
   }
 };
 

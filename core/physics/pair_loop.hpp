@@ -24,6 +24,7 @@
 #include <type_traits>
 
 #include "core/particles/cell_list.hpp"
+#include "core/physics/pair_summer.hpp"
 #include "core/physics/pair_terms.hpp"
 
 #if defined(__AVX2__)
@@ -34,117 +35,6 @@
 namespace reefsph {
 
 namespace detail {
-
-/// Pairs are summed in blocks: the terms of up to kBlock pairs are first
-/// evaluated into scratch arrays (a loop with no reduction, which the
-/// compiler vectorises over the pairs), then added into kLanes partial sums
-/// in a fixed order. Every loop driver feeds its pairs through Summer, so the
-/// cell-list loop and a neighbour-list replay give bitwise the same sums.
-constexpr int kBlock = 64;
-constexpr int kLanes = 4;
-
-/// Which Accumulator fields a term list writes (Terms::outputs).
-template <class Terms>
-constexpr bool writes(unsigned what) {
-  return (Terms::outputs & what) != 0;
-}
-
-template <int D, class Terms>
-class Summer {
- public:
-  /// Add the pairs (a, b[j]) for j < n (n <= kBlock), with F (and W when the
-  /// terms need it) already evaluated.
-  void add(const FieldView<D>& f, std::size_t a, const std::uint32_t* b, const double* F, const double* W, int n,
-           const Terms& terms) {
-    add_pairs(f, a, b, n, terms, [&](int j, PairGeom<D>& g) {
-      g.F = F[j];
-      g.W = Terms::needs_W ? W[j] : 0.0;
-    });
-  }
-  /// The same with F (and W) evaluated from `kernel` at each pair's r, in the
-  /// loop over the pairs (a replay, which has no r^2 of its own): the values
-  /// the cell-list loop evaluates at the same r^2, so the same sums.
-  template <class Kernel>
-  void add_evaluating(const FieldView<D>& f, std::size_t a, const std::uint32_t* b, const Kernel& kernel, int n,
-                      const Terms& terms) {
-    add_pairs(f, a, b, n, terms, [&](int, PairGeom<D>& g) {
-      const double r = std::sqrt(g.r2);
-      g.F = kernel.F(r);
-      g.W = Terms::needs_W ? kernel.W(r) : 0.0;
-    });
-  }
-  /// The sums: lanes combined as (0 + 1) + (2 + 3).
-  Accumulator<D> total() const {
-    Accumulator<D> acc;
-    auto sum = [&](int c) { return (lane_[c][0] + lane_[c][1]) + (lane_[c][2] + lane_[c][3]); };
-    int c = 0;
-    if constexpr (writes<Terms>(kOutAcc))
-      for (int d = 0; d < D; ++d) acc.a[d] = sum(c++);
-    if constexpr (writes<Terms>(kOutDrho)) acc.drho = sum(c++);
-    if constexpr (writes<Terms>(kOutShepard)) {
-      acc.num = sum(c++);
-      acc.den = sum(c++);
-    }
-    if constexpr (writes<Terms>(kOutGeometry)) {
-      for (int k = 0; k < kSym<D>; ++k) acc.M[k] = sum(c++);
-      for (int d = 0; d < D; ++d) acc.gc[d] = sum(c++);
-      for (int d = 0; d < D; ++d) acc.gr[d] = sum(c++);
-    }
-    if constexpr (writes<Terms>(kOutTensile))
-      for (int d = 0; d < D; ++d) acc.gt[d] = sum(c++);
-    return acc;
-  }
-
- private:
-  /// The pairs' terms into a block of outputs, then into the lanes;
-  /// kernel(j, g) fills g.F and g.W of pair j from g.r2.
-  template <class KernelValues>
-  [[gnu::always_inline]] inline void add_pairs(const FieldView<D>& f, std::size_t a, const std::uint32_t* b, int n,
-                                               const Terms& terms, KernelValues&& kernel) {
-    alignas(64) double out[kOutputs][kBlock + kLanes];
-    const int ia = static_cast<int>(a);
-    for (int j = 0; j < n; ++j) {
-      const int ib = static_cast<int>(b[j]);
-      PairGeom<D> g;
-      g.r2 = 0.0;
-      for (int d = 0; d < D; ++d) {
-        g.dx[d] = f.x[d][ia] - f.x[d][ib];
-        g.r2 += g.dx[d] * g.dx[d];
-      }
-      kernel(j, g);
-      Accumulator<D> t;
-      terms(f, ia, ib, g, t);
-      int c = 0;
-      if constexpr (writes<Terms>(kOutAcc))
-        for (int d = 0; d < D; ++d) out[c++][j] = t.a[d];
-      if constexpr (writes<Terms>(kOutDrho)) out[c++][j] = t.drho;
-      if constexpr (writes<Terms>(kOutShepard)) {
-        out[c++][j] = t.num;
-        out[c++][j] = t.den;
-      }
-      if constexpr (writes<Terms>(kOutGeometry)) {
-        for (int k = 0; k < kSym<D>; ++k) out[c++][j] = t.M[k];
-        for (int d = 0; d < D; ++d) out[c++][j] = t.gc[d];
-        for (int d = 0; d < D; ++d) out[c++][j] = t.gr[d];
-      }
-      if constexpr (writes<Terms>(kOutTensile))
-        for (int d = 0; d < D; ++d) out[c++][j] = t.gt[d];
-    }
-    // Pad to whole lanes with zeros, then add lane by lane.
-    const int padded = (n + kLanes - 1) / kLanes * kLanes;
-    for (int c = 0; c < kOutputs; ++c)
-      for (int j = n; j < padded; ++j) out[c][j] = 0.0;
-    for (int c = 0; c < kOutputs; ++c)
-      for (int j = 0; j < padded; j += kLanes)
-        for (int l = 0; l < kLanes; ++l) lane_[c][l] += out[c][j + l];
-  }
-  static constexpr int kOutputs =
-      (writes<Terms>(kOutAcc) ? D : 0) + (writes<Terms>(kOutDrho) ? 1 : 0) + (writes<Terms>(kOutShepard) ? 2 : 0) +
-      (writes<Terms>(kOutGeometry) ? kSym<D> + 2 * D : 0) + (writes<Terms>(kOutTensile) ? D : 0);
-  static_assert(kOutputs > 0, "a term list must write something");
-  static_assert(kLanes == 4, "total() combines four lanes");
-  double lane_[kOutputs][kLanes] = {};
-};
 
 /// The pairs of one particle within the support, gathered a block at a time.
 /// Only [0, n) is ever read: the constructor leaves the arrays unset (a

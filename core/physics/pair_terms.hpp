@@ -48,26 +48,33 @@
 
 namespace reefsph {
 
-/// Raw column pointers a pass reads (owned and halo particles alike).
-template <int D>
+/// Raw column pointers a pass reads (owned and halo particles alike). R is
+/// the pair arithmetic's precision: double (the particles' own columns) or
+/// float (a cell's candidates staged in single precision, pair_loop.hpp).
+template <int D, class R = double>
 struct FieldView {
-  const double* x[D];
-  const double* v[D];
-  const double* rho;
-  const double* p;
-  const double* m;
-  const double* grho[D];             // renormalised density gradient (DeltaDiffusion with the Antuono correction)
-  const double* L[D * (D + 1) / 2];  // corrected-gradient matrix (PressureCorrected), entries as kSym
+  using Real = R;
+  const R* x[D];
+  const R* v[D];
+  const R* rho;
+  const R* p;
+  const R* m;
+  const R* grho[D];             // renormalised density gradient (DeltaDiffusion with the Antuono correction)
+  const R* L[D * (D + 1) / 2];  // corrected-gradient matrix (PressureCorrected), entries as kSym
 };
 
 /// Geometry of one pair, computed once by the loop and shared by all terms.
-template <int D>
+template <int D, class R = double>
 struct PairGeom {
-  double dx[D];  // r_a - r_b
-  double r2;     // |dx|^2
-  double F;      // (dW/dr)/r
-  double W;      // W(r) (only filled when a term needs it)
+  R dx[D];  // r_a - r_b
+  R r2;     // |dx|^2
+  R F;      // (dW/dr)/r
+  R W;      // W(r) (only filled when a term needs it)
 };
+
+/// Which columns of a FieldView a term reads besides the positions (its
+/// `inputs`), so that a loop staging a cell's candidates copies only those.
+enum TermInput : unsigned { kInV = 1u, kInRho = 2u, kInP = 4u, kInM = 8u, kInGrho = 16u, kInL = 32u };
 
 /// Which Accumulator fields a term writes (its `outputs`), so that the loops
 /// sum only those.
@@ -79,19 +86,20 @@ enum TermOutput : unsigned { kOutAcc = 1u, kOutDrho = 2u, kOutShepard = 4u, kOut
 template <int D>
 constexpr int kSym = D*(D + 1) / 2;
 
-/// What a pass accumulates for particle a.
-template <int D>
+/// What a pass accumulates for particle a (R: one pair's share in the
+/// pair arithmetic's precision; a particle's sums are always double).
+template <int D, class R = double>
 struct Accumulator {
-  double a[D] = {};   // acceleration
-  double drho = 0.0;  // density rate
-  double num = 0.0;   // Shepard numerator  sum m_b W_ab
-  double den = 0.0;   // Shepard denominator sum m_b/rho_b W_ab
+  R a[D] = {};  // acceleration
+  R drho = 0;   // density rate
+  R num = 0;    // Shepard numerator  sum m_b W_ab
+  R den = 0;    // Shepard denominator sum m_b/rho_b W_ab
   // RenormalisationSums (kOutGeometry) and AntiClusteringSum (kOutTensile),
   // with V_b = m_b / rho_b:
-  double M[kSym<D>] = {};  // sum V_b (r_b - r_a) (x) grad_a W_ab, symmetric
-  double gc[D] = {};       // sum V_b grad_a W_ab (gradient of the particle concentration)
-  double gr[D] = {};       // sum V_b (rho_b - rho_a) grad_a W_ab
-  double gt[D] = {};       // sum V_b (W_ab / W(dp))^n grad_a W_ab (anti-clustering part of delta-plus shifting)
+  R M[kSym<D>] = {};  // sum V_b (r_b - r_a) (x) grad_a W_ab, symmetric
+  R gc[D] = {};       // sum V_b grad_a W_ab (gradient of the particle concentration)
+  R gr[D] = {};       // sum V_b (rho_b - rho_a) grad_a W_ab
+  R gt[D] = {};       // sum V_b (W_ab / W(dp))^n grad_a W_ab (anti-clustering part of delta-plus shifting)
 };
 
 /// Eq. (5), first term: -sum m_b (p_a + p_b)/(rho_a rho_b) grad_a W_ab.
@@ -99,9 +107,11 @@ template <int D>
 struct PressureEnergyConsistent {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutAcc;
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
-    const double s = -f.m[b] * (f.p[a] + f.p[b]) / (f.rho[a] * f.rho[b]) * g.F;
+  static constexpr unsigned inputs = kInRho | kInP | kInM;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
+    const R s = -f.m[b] * (f.p[a] + f.p[b]) / (f.rho[a] * f.rho[b]) * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
   }
 };
@@ -115,11 +125,11 @@ constexpr int sym_index(int i, int j) {
 
 /// (L_a + L_b) dx for the corrected terms: twice the pair's mean matrix
 /// times r_a - r_b.
-template <int D>
-REEFSPH_PAIR_TERM void pair_matrix_times_dx(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                                            double (&out)[D]) {
+template <int D, class R>
+REEFSPH_PAIR_TERM void pair_matrix_times_dx(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
+                                            R (&out)[D]) {
   for (int i = 0; i < D; ++i) {
-    out[i] = 0.0;
+    out[i] = 0;
     for (int j = 0; j < D; ++j) {
       const int k = sym_index<D>(i, j);
       out[i] += (f.L[k][a] + f.L[k][b]) * g.dx[j];
@@ -137,10 +147,12 @@ template <int D>
 struct PressureCorrected {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutAcc;
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
-    const double s = -0.5 * f.m[b] * (f.p[a] + f.p[b]) / (f.rho[a] * f.rho[b]) * g.F;
-    double ldx[D];
+  static constexpr unsigned inputs = kInRho | kInP | kInM | kInL;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
+    const R s = R(-0.5) * f.m[b] * (f.p[a] + f.p[b]) / (f.rho[a] * f.rho[b]) * g.F;
+    R ldx[D];
     pair_matrix_times_dx(f, a, b, g, ldx);
     for (int i = 0; i < D; ++i) acc.a[i] += s * ldx[i];
   }
@@ -156,13 +168,15 @@ template <int D>
 struct ContinuityCorrected {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutDrho;
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
-    double ldx[D];
+  static constexpr unsigned inputs = kInV | kInM | kInL;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
+    R ldx[D];
     pair_matrix_times_dx(f, a, b, g, ldx);
-    double rv = 0.0;
+    R rv = 0;
     for (int i = 0; i < D; ++i) rv += ldx[i] * (f.v[i][a] - f.v[i][b]);
-    acc.drho += 0.5 * f.m[b] * rv * g.F;
+    acc.drho += R(0.5) * f.m[b] * rv * g.F;
   }
 };
 
@@ -171,9 +185,11 @@ template <int D>
 struct PressureSymmetric {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutAcc;
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
-    const double s = -f.m[b] * (f.p[a] / (f.rho[a] * f.rho[a]) + f.p[b] / (f.rho[b] * f.rho[b])) * g.F;
+  static constexpr unsigned inputs = kInRho | kInP | kInM;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
+    const R s = -f.m[b] * (f.p[a] / (f.rho[a] * f.rho[a]) + f.p[b] / (f.rho[b] * f.rho[b])) * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
   }
 };
@@ -184,18 +200,20 @@ template <int D>
 struct ArtificialViscosity {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutAcc;
+  static constexpr unsigned inputs = kInV | kInRho | kInM;
   double beta;  // beta_av, 0.1 in the paper
   double h;     // smoothing length, m
   double eta2;  // softening eta^2 = 0.01 h^2, m^2
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
-    double rv = 0.0;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
+    R rv = 0;
     for (int d = 0; d < D; ++d) rv += g.dx[d] * (f.v[d][a] - f.v[d][b]);
     // phi = 0 for separating pairs; written without a branch so that the
     // loops over pairs vectorise.
-    const double phi = h * std::min(rv, 0.0) / (g.r2 + eta2);
-    const double pi_ab = beta * phi * phi / (0.5 * (f.rho[a] + f.rho[b]));
-    const double s = -f.m[b] * pi_ab * g.F;
+    const R phi = R(h) * std::min(rv, R(0)) / (g.r2 + R(eta2));
+    const R pi_ab = R(beta) * phi * phi / (R(0.5) * (f.rho[a] + f.rho[b]));
+    const R s = -f.m[b] * pi_ab * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
   }
 };
@@ -207,15 +225,17 @@ template <int D>
 struct LaminarViscosity {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutAcc;
+  static constexpr unsigned inputs = kInV | kInRho | kInM;
   double xi;    // 4.96333 (Cleary 1998)
   double mu;    // dynamic viscosity, Pa s
   double eta2;  // m^2
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
-    double rv = 0.0;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
+    R rv = 0;
     for (int d = 0; d < D; ++d) rv += g.dx[d] * (f.v[d][a] - f.v[d][b]);
-    const double pi_ab = -xi / (f.rho[a] * f.rho[b]) * (2.0 * mu) * rv / (g.r2 + eta2);
-    const double s = -f.m[b] * pi_ab * g.F;
+    const R pi_ab = R(-xi) / (f.rho[a] * f.rho[b]) * R(2.0 * mu) * rv / (g.r2 + R(eta2));
+    const R s = -f.m[b] * pi_ab * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
   }
 };
@@ -225,9 +245,11 @@ template <int D>
 struct Continuity {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutDrho;
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
-    double rv = 0.0;
+  static constexpr unsigned inputs = kInV | kInM;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
+    R rv = 0;
     for (int d = 0; d < D; ++d) rv += g.dx[d] * (f.v[d][a] - f.v[d][b]);
     acc.drho += f.m[b] * rv * g.F;
   }
@@ -241,18 +263,20 @@ template <int D>
 struct DensityDiffusion {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutDrho;
+  static constexpr unsigned inputs = kInRho | kInM;
   double delta;  // 0.1
   double h;
   double c0;
   double rho0;
   Vec<D> g;  // gravity vector, m/s^2
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& geo,
-                                    Accumulator<D>& acc) const {
-    double gr = 0.0;
-    for (int d = 0; d < D; ++d) gr += g[d] * geo.dx[d];
-    const double drho_h = rho0 * gr / (c0 * c0);
-    const double vb = f.m[b] / f.rho[b];
-    acc.drho += delta * h * c0 * 2.0 * vb * geo.F * ((f.rho[a] - f.rho[b]) - drho_h);
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& geo,
+                                    Accumulator<D, R>& acc) const {
+    R gr = 0;
+    for (int d = 0; d < D; ++d) gr += R(g[d]) * geo.dx[d];
+    const R drho_h = R(rho0) * gr / R(c0 * c0);
+    const R vb = f.m[b] / f.rho[b];
+    acc.drho += R(delta) * R(h) * R(c0) * R(2) * vb * geo.F * ((f.rho[a] - f.rho[b]) - drho_h);
   }
 };
 
@@ -270,17 +294,19 @@ template <int D, bool Corrected>
 struct DeltaDiffusion {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutDrho;
+  static constexpr unsigned inputs = kInRho | kInM | (Corrected ? kInGrho : 0u);
   static constexpr bool corrected = Corrected;
   double delta;  // 0.1
   double h;
   double c0;
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& geo,
-                                    Accumulator<D>& acc) const {
-    double gdx = 0.0;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& geo,
+                                    Accumulator<D, R>& acc) const {
+    R gdx = 0;
     if constexpr (Corrected)
       for (int d = 0; d < D; ++d) gdx += (f.grho[d][a] + f.grho[d][b]) * geo.dx[d];
-    const double vb = f.m[b] / f.rho[b];
-    acc.drho += delta * h * c0 * vb * geo.F * (2.0 * (f.rho[a] - f.rho[b]) - gdx);
+    const R vb = f.m[b] / f.rho[b];
+    acc.drho += R(delta) * R(h) * R(c0) * vb * geo.F * (R(2) * (f.rho[a] - f.rho[b]) - gdx);
   }
 };
 
@@ -291,14 +317,16 @@ template <int D>
 struct RenormalisationSums {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutGeometry;
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
-    const double vb = f.m[b] / f.rho[b];
-    const double vf = vb * g.F;  // grad_a W_ab V_b = vf dx
+  static constexpr unsigned inputs = kInRho | kInM;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
+    const R vb = f.m[b] / f.rho[b];
+    const R vf = vb * g.F;  // grad_a W_ab V_b = vf dx
     int k = 0;
     for (int i = 0; i < D; ++i)
       for (int j = i; j < D; ++j) acc.M[k++] -= vf * g.dx[i] * g.dx[j];
-    const double dr = f.rho[b] - f.rho[a];
+    const R dr = f.rho[b] - f.rho[a];
     for (int d = 0; d < D; ++d) {
       acc.gc[d] += vf * g.dx[d];
       acc.gr[d] += dr * vf * g.dx[d];
@@ -314,11 +342,13 @@ template <int D>
 struct AntiClusteringSum {
   static constexpr bool needs_W = true;
   static constexpr unsigned outputs = kOutTensile;
+  static constexpr unsigned inputs = kInRho | kInM;
   double inv_wdp;  // 1 / W(dp)
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
-    const double vf = f.m[b] / f.rho[b] * g.F;
-    const double q = g.W * inv_wdp, q2 = q * q;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
+    const R vf = f.m[b] / f.rho[b] * g.F;
+    const R q = g.W * R(inv_wdp), q2 = q * q;
     for (int d = 0; d < D; ++d) acc.gt[d] += q2 * q2 * vf * g.dx[d];
   }
 };
@@ -328,8 +358,10 @@ template <int D>
 struct ShepardSums {
   static constexpr bool needs_W = true;
   static constexpr unsigned outputs = kOutShepard;
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
+  static constexpr unsigned inputs = kInRho | kInM;
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
     acc.num += f.m[b] * g.W;
     acc.den += f.m[b] / f.rho[b] * g.W;
   }
@@ -345,15 +377,17 @@ template <int D>
 struct HydrostaticShepardSums {
   static constexpr bool needs_W = true;
   static constexpr unsigned outputs = kOutShepard;
+  static constexpr unsigned inputs = kInRho | kInM;
   double rho0;
   double c0;
   Vec<D> g;
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int, int b, const PairGeom<D>& geo,
-                                    Accumulator<D>& acc) const {
-    double gr = 0.0;
-    for (int d = 0; d < D; ++d) gr += g[d] * geo.dx[d];
-    const double vw = f.m[b] / f.rho[b] * geo.W;
-    acc.num += f.m[b] * geo.W + vw * rho0 * gr / (c0 * c0);
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int, int b, const PairGeom<D, R>& geo,
+                                    Accumulator<D, R>& acc) const {
+    R gr = 0;
+    for (int d = 0; d < D; ++d) gr += R(g[d]) * geo.dx[d];
+    const R vw = f.m[b] / f.rho[b] * geo.W;
+    acc.num += f.m[b] * geo.W + vw * R(rho0) * gr / R(c0 * c0);
     acc.den += vw;
   }
 };
@@ -363,16 +397,18 @@ template <int D, class... Terms>
 struct TermList {
   static constexpr bool needs_W = (Terms::needs_W || ...);
   static constexpr unsigned outputs = (Terms::outputs | ...);
+  static constexpr unsigned inputs = (Terms::inputs | ... | 0u);
   std::tuple<Terms...> terms;
-  REEFSPH_PAIR_TERM void operator()(const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                                    Accumulator<D>& acc) const {
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
+                                    Accumulator<D, R>& acc) const {
     apply(std::index_sequence_for<Terms...>{}, f, a, b, g, acc);
   }
 
  private:
-  template <std::size_t... I>
-  REEFSPH_PAIR_TERM void apply(std::index_sequence<I...>, const FieldView<D>& f, int a, int b, const PairGeom<D>& g,
-                               Accumulator<D>& acc) const {
+  template <std::size_t... I, class R>
+  REEFSPH_PAIR_TERM void apply(std::index_sequence<I...>, const FieldView<D, R>& f, int a, int b,
+                               const PairGeom<D, R>& g, Accumulator<D, R>& acc) const {
     (std::get<I>(terms)(f, a, b, g, acc), ...);
   }
 };
