@@ -66,6 +66,7 @@ std::string rate_key(const Scene& s) {
   std::string key = name_of(s.scheme.name);
   if (s.scheme.name != SchemeKind::conventional && s.scheme.integrator == IntegratorKind::leap_frog)
     key += "+leap-frog";
+  if (s.scheme.pair_precision == PairPrecision::single) key += "+single";
   return key;
 }
 
@@ -88,19 +89,26 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
   cal["rates"] = nlohmann::json::array();
   std::vector<int> thread_counts{1};
   if (threads > 1) thread_counts.push_back(threads);
-  // Each scheme as it runs by default, and delta-plus on both integrators
+  // Each scheme as it runs by default, delta-plus on both integrators
   // (rate_key names them: "delta-plus" is symplectic Euler's, as in
-  // calibrations written before the leap-frog became its default).
-  const std::array<std::pair<const char*, const char*>, 4> schemes{{{"improved", nullptr},
-                                                                    {"conventional", nullptr},
-                                                                    {"delta-plus", "symplectic-euler"},
-                                                                    {"delta-plus", "leap-frog"}}};
-  for (const auto& [name, integrator] : schemes)
+  // calibrations written before the leap-frog became its default), and the
+  // leap-frog's schemes with their pairs in single precision.
+  struct Variant {
+    const char *name, *integrator, *precision;
+  };
+  const std::array<Variant, 6> schemes{{{"improved", nullptr, nullptr},
+                                        {"conventional", nullptr, nullptr},
+                                        {"delta-plus", "symplectic-euler", nullptr},
+                                        {"delta-plus", "leap-frog", nullptr},
+                                        {"conventional", nullptr, "single"},
+                                        {"delta-plus", "leap-frog", "single"}}};
+  for (const auto& [name, integrator, precision] : schemes)
     for (const double h : {1.25, 2.5})
       for (const int t : thread_counts) {
         std::vector<std::string> sets{std::string("scheme.name=") + name, "particles.h_over_dp=" + std::to_string(h),
                                       "settle.time=0.01"};
         if (integrator) sets.push_back(std::string("scheme.integrator=") + integrator);
+        if (precision) sets.push_back(std::string("scheme.pair_precision=") + precision);
         Config cfg = open_scene("reef-tank", sets);
         const Scene sc = read_scene(cfg);
         const std::string scheme = rate_key(sc);

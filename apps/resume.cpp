@@ -38,7 +38,8 @@ bool may_differ(const std::string& key) {
 /// that behaves as the engine did before it: a checkpoint without the key
 /// ran that way, so it matches a scene that has that value now.
 const std::map<std::string, std::string>& added_keys() {
-  static const std::map<std::string, std::string> k{{"wave.generation", "\"first-order\""}};
+  static const std::map<std::string, std::string> k{{"wave.generation", "\"first-order\""},
+                                                    {"scheme.pair_precision", "\"double\""}};
   return k;
 }
 

@@ -13,6 +13,9 @@
 # Usage: perf/same_bits.sh OLD_BINARY NEW_BINARY [WORK_DIR]
 # SAME_BITS_DROPPED="checkpoint.h5:particles/ax ...": datasets a format
 # change dropped (or added), compared no further; every other must match.
+# SAME_BITS_ADDED="scheme.pair_precision ...": scene keys the newer binary
+# added, left out of the checkpoint's recorded parameters (run at the value
+# that behaves as before).
 # Exit 0 when every run matches, 1 when one differs.
 set -eu
 old=$1
@@ -60,8 +63,13 @@ for fn in files:
         for k in da.keys() & db.keys():
             x, y = da[k], db[k]
             if k.split("/")[-1] == "meta":  # the checkpoint's JSON: versions and dates apart
-                strip = lambda m: {q: v for q, v in json.loads(bytes(m)).items()
-                                   if q not in ("code_version", "written") and not q.endswith("wall_seconds")}
+                added = [q.split(".", 1) for q in os.environ.get("SAME_BITS_ADDED", "").split()]
+                def strip(m):
+                    m = {q: v for q, v in json.loads(bytes(m)).items()
+                         if q not in ("code_version", "written") and not q.endswith("wall_seconds")}
+                    for section, key in added:  # keys the newer binary added, at their old behaviour
+                        m.get("parameters", {}).get(section, {}).pop(key, None)
+                    return m
                 x, y = json.dumps(strip(x), sort_keys=True), json.dumps(strip(y), sort_keys=True)
             same = x.tobytes() == y.tobytes() if hasattr(x, "tobytes") else x == y
             if not same:

@@ -49,6 +49,7 @@ endfunction()
 reefsph_test(test_kernels unit)
 reefsph_test(test_cell_list unit)
 reefsph_test(test_pair_terms unit)
+reefsph_test(test_pair_loop_single unit)
 reefsph_test(test_integrators unit)
 reefsph_test(test_regularise unit)
 reefsph_test(test_config unit)
@@ -163,7 +164,12 @@ set(MPI_SCENE_dam-break-conventional dam-break)
 set(MPI_SETS_reef-tank-symplectic-euler ${MPI_SETS_reef-tank} --set scheme.integrator=symplectic-euler
     --set wave.generation=second-order)
 set(MPI_SCENE_reef-tank-symplectic-euler reef-tank)
-foreach(scene dam-break reef-tank dam-break-delta-plus dam-break-conventional reef-tank-symplectic-euler)
+# The reef tank's leap-frog pass in single precision (scheme.pair_precision):
+# its cells' staged candidates, halo ones among them, and the float blocks.
+set(MPI_SETS_reef-tank-single ${MPI_SETS_reef-tank} --set scheme.pair_precision=single)
+set(MPI_SCENE_reef-tank-single reef-tank)
+foreach(scene dam-break reef-tank dam-break-delta-plus dam-break-conventional reef-tank-symplectic-euler
+        reef-tank-single)
   set(builtin ${scene})
   if(DEFINED MPI_SCENE_${scene})
     set(builtin ${MPI_SCENE_${scene}})

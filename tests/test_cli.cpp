@@ -139,7 +139,8 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
   std::ofstream(cal) << R"({"date": "test", "cpu": "test", "rates": [
       {"scheme": "delta-plus", "h_over_dp": 1.5, "threads": 1, "particle_steps_per_second": 2.0e6},
       {"scheme": "delta-plus", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 1.0e6},
-      {"scheme": "delta-plus+leap-frog", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 4.0e6}]})";
+      {"scheme": "delta-plus+leap-frog", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 4.0e6},
+      {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 8.0e6}]})";
   auto estimate = [&](const std::string& sets) {
     const Result r = run_env("REEFSPH_CALIBRATION=" + cal.string(), "check reef-tank --threads 1 " + sets);
     EXPECT_EQ(r.code, 0) << r.output;
@@ -185,6 +186,13 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
     }
     auto [u, out2] = estimate("--set scheme.name=improved --set scheme.integrator=leap-frog");
     EXPECT_NE(out2.find("no rate for improved+leap-frog"), std::string::npos) << out2;
+    // Single-precision pairs have their own rates (calibrate measures them),
+    // which the conventional scheme lacks here.
+    auto [v, out3] = estimate("--set scheme.pair_precision=single");
+    const double ps = v["estimate"]["particle_steps"].value<double>().value();
+    EXPECT_NEAR(v["estimate"]["wall_seconds"].value<double>().value(), ps * 0.125e-6, 1e-9 * ps * 0.125e-6) << out3;
+    auto [w, out4] = estimate("--set scheme.name=conventional --set scheme.pair_precision=single");
+    EXPECT_NE(out4.find("no rate for conventional+single"), std::string::npos) << out4;
   }
   {
     // The paper's improved scheme loses 10.1% per wavelength at this

@@ -148,6 +148,23 @@ TEST(Config, IntegratorChoices) {
   EXPECT_NE(e.find("scheme.integrator"), std::string::npos) << e;
 }
 
+// scheme.pair_precision: double unless asked; single serves the leap-frog's
+// one pass (symplectic Euler's passes record and replay their pairs in
+// double), so with symplectic Euler it is refused, naming the key.
+TEST(Config, SinglePrecisionPairsNeedTheLeapFrog) {
+  Config c = Config::from_string(kMinimal, "my.toml");
+  c.set("scheme.name=delta-plus");
+  EXPECT_EQ(read_scene(c).scheme.pair_precision, PairPrecision::double_);
+  c.set("scheme.pair_precision=single");
+  EXPECT_EQ(read_scene(c).scheme.pair_precision, PairPrecision::single);
+  EXPECT_EQ(error_of(kMinimal, {"scheme.name=conventional", "scheme.pair_precision=single"}), "");
+  std::string e = error_of(kMinimal, {"scheme.name=improved", "scheme.pair_precision=single"});
+  EXPECT_NE(e.find("scheme.pair_precision"), std::string::npos) << e;
+  EXPECT_NE(e.find("leap-frog"), std::string::npos) << e;
+  e = error_of(kMinimal, {"scheme.pair_precision=half"});
+  EXPECT_NE(e.find("scheme.pair_precision"), std::string::npos) << e;
+}
+
 // The near-surface correction needs its depth: without one it is an input
 // error naming the depth key; with one (or for "all") the scene reads.
 TEST(Config, SurfaceGradientCorrectionNeedsADepth) {

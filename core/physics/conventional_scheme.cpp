@@ -51,7 +51,11 @@ class ConventionalScheme final : public Scheme {
       };
       const auto& [pr, av, lv, co] = scheme.momentum_.terms;
       with_diffusion(
-          ctx, scheme.kernel_, [&](const auto& terms) { run_pass(ctx, scheme.kernel_, terms, store); }, pr, av, lv, co);
+          ctx, scheme.kernel_,
+          [&](const auto& terms) {
+            run_rates_pass(ctx, field_view(ctx.state.particles), scheme.kernel_, terms, store);
+          },
+          pr, av, lv, co);
     }
     void start_half() { LeapFrogSteps{ctx}.start_half(); }
     void kick_half(double k) { LeapFrogSteps{ctx}.kick_half(k); }

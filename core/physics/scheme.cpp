@@ -163,7 +163,7 @@ class ImprovedScheme final : public Scheme {
       FieldView<D> f = field_view(ps);
       if (lagged())
         for (int d = 0; d < D; ++d) f.grho[d] = ps.grad_rho_lagged(d).data();
-      run_pass(ctx, f, scheme.kernel_, terms, store);
+      run_rates_pass(ctx, f, scheme.kernel_, terms, store);
     }
     /// Antuono's diffusion reads the gradients of the step before (the pass
     /// that computes this step's is the one that uses them).

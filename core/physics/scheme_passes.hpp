@@ -16,6 +16,7 @@
 
 #include "core/particles/neighbour_list.hpp"
 #include "core/physics/kernels.hpp"
+#include "core/physics/pair_loop_single.hpp"
 #include "core/physics/pair_terms.hpp"
 #include "core/physics/regularise.hpp"
 #include "core/physics/scheme.hpp"
@@ -41,6 +42,17 @@ void run_pass(StepContext& ctx, const FieldView<D>& f, const Kernel& k, const Te
 template <class Kernel, class Terms, class Store>
 void run_pass(StepContext& ctx, const Kernel& k, const Terms& terms, Store&& store) {
   run_pass(ctx, field_view(ctx.state.particles), k, terms, std::forward<Store>(store));
+}
+
+/// The one rates pass of a leap-frog step on the columns `f` points to: in
+/// single precision when the scene asks for it (scheme.pair_precision), as
+/// run_pass() otherwise. The reference loop is always double.
+template <class Kernel, class Terms, class Store>
+void run_rates_pass(StepContext& ctx, const FieldView<D>& f, const Kernel& k, const Terms& terms, Store&& store) {
+  if (ctx.scene.scheme.pair_precision == PairPrecision::single && !ctx.reference_loop)
+    pair_loop_single<D>(ctx.cells, f, k, terms, store, ctx.threading);
+  else
+    run_pass(ctx, f, k, terms, store);
 }
 
 /// A pass replayed from `list` when it holds this step's pairs (bitwise the

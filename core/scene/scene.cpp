@@ -344,6 +344,10 @@ Scene read_scene(Config& cfg) {
   } else if (sc.scheme.name == SchemeKind::conventional) {
     scheme.fail("integrator", "the conventional scheme is the paper's leap-frog scheme: \"leap-frog\" only");
   }
+  // Symplectic Euler's passes record and replay their pairs in double; the
+  // single-precision loop serves the leap-frog's one pass.
+  if (sc.scheme.pair_precision == PairPrecision::single && sc.scheme.integrator != IntegratorKind::leap_frog)
+    scheme.fail("pair_precision", "\"single\" needs integrator = \"leap-frog\" (one pair pass a step)");
   if (sc.scheme.gradient_correction == GradientCorrection::surface && !(sc.scheme.gradient_correction_depth > 0.0))
     scheme.fail("gradient_correction_depth",
                 "must be > 0 with gradient_correction = \"surface\" (the depth below "

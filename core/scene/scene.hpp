@@ -86,6 +86,8 @@ enum class DiffusionKind { none, fourtakas, molteni, antuono };
 enum class ShiftingKind { none, lind, delta_plus };
 /// scheme.gradient_correction (core/physics/regularise.hpp)
 enum class GradientCorrection { none, all, surface };
+/// scheme.pair_precision (core/physics/pair_loop_single.hpp)
+enum class PairPrecision { double_, single };
 
 template <>
 struct Choices<SchemeKind> {
@@ -169,6 +171,21 @@ struct Choices<GradientCorrection> {
                                  "here it costs what \"all\" does)."}};
 };
 
+template <>
+struct Choices<PairPrecision> {
+  static constexpr std::array list{
+      Choice<PairPrecision>{PairPrecision::double_, "double", "every pair's terms in double precision."},
+      Choice<PairPrecision>{PairPrecision::single, "single",
+                            "the pair pass's terms in single precision, eight pairs to a vector where double "
+                            "has four: each cell's neighbours staged in float, positions relative to the cell; "
+                            "the sums and everything else (state, integration, wall images, Shepard's filter) "
+                            "in double. Each pair's share is rounded to about 1e-6 of itself (1e-5 where it "
+                            "takes a difference of two densities); results stay the same at any ranks and "
+                            "threads but differ from double's in the last digits. The leap-frog's one pass "
+                            "only; 1.33 to 1.37 times double's particle-steps per second on the reef tank at "
+                            "the paper's dp (perf/speed.md, which also gives what it changes in the waves)."}};
+};
+
 /// [scheme]
 struct SchemeParams {
   SchemeKind name = SchemeKind::improved;
@@ -187,6 +204,7 @@ struct SchemeParams {
   double shifting_max_over_dp = 0.0;     // cap of one step's shift, in dp
   GradientCorrection gradient_correction = GradientCorrection::none;
   double gradient_correction_depth = 0.0;  // m below the still-water level corrected by "surface"
+  PairPrecision pair_precision = PairPrecision::double_;
   /// Whether the step's passes replay recorded pairs (symplectic Euler's
   /// continuity pass, neighbour_list.hpp).
   bool records_pairs() const { return integrator == IntegratorKind::symplectic_euler; }

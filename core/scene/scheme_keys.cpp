@@ -86,6 +86,8 @@ const std::vector<Key<SchemeParams>>& SchemeParams::keys() {
                     }),
                 "the time integrator (core/physics/integrators.hpp); the conventional scheme takes only "
                 "\"leap-frog\":"),
+      choice<P>("pair_precision", &P::pair_precision, PairPrecision::double_,
+                "the precision of the pair terms (needs `integrator = \"leap-frog\"`):"),
   };
   return k;
 }

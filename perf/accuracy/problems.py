@@ -225,6 +225,13 @@ PROBLEMS = {
                            ["scheme.name=delta-plus", "scheme.integrator=leap-frog", "scheme.density_diffusion=antuono",
                             "particles.h_over_dp=2.5", "fluid.c0=18.8", "time.dt_factor=0.2",
                             "particles.mass=initial-density", "time.end=8.5"])],
+            # scheme.pair_precision: the leap-frog sweep's run with its pair
+            # terms in double and in single precision, side by side.
+            "single": [(f"delta-plus leap-frog {p} c0=18.8 10 periods",
+                        ["scheme.name=delta-plus", "scheme.integrator=leap-frog", "scheme.density_diffusion=antuono",
+                         "particles.h_over_dp=2.5", "fluid.c0=18.8", "time.dt_factor=0.2",
+                         "particles.mass=initial-density", "time.end=8.5", f"scheme.pair_precision={p}"])
+                       for p in ("double", "single")],
             "leap-frog-fourtakas": [(f"delta-plus {i} {d} c0=18.8 10 periods",
                                      ["scheme.name=delta-plus", f"scheme.integrator={i}", f"scheme.density_diffusion={d}",
                                       "particles.h_over_dp=2.5", "fluid.c0=18.8", "time.dt_factor=0.2",
@@ -281,6 +288,13 @@ PROBLEMS = {
                                                                  "scheme.density_diffusion=antuono",
                                                                  "particles.h_over_dp=2.0", "particles.dp=0.0077777",
                                                                  "fluid.c0=8"])],
+            # scheme.pair_precision: the reef tank's kernel (the leap-frog
+            # sweep's second run) in double and in single precision.
+            "single": [(f"delta-plus leap-frog {p} c0=8 h=2.0dp",
+                        ["scheme.name=delta-plus", "scheme.integrator=leap-frog", "scheme.density_diffusion=antuono",
+                         "particles.h_over_dp=2.0", "particles.dp=0.0077777", "fluid.c0=8",
+                         f"scheme.pair_precision={p}"])
+                       for p in ("double", "single")],
             # The paper's scheme on the same flume: its own h = 1.25 dp and the
             # reef tank's former 1.5 dp at H/dp = 5.1 (the scene's c0 = 12),
             # and 1.5 dp at H/dp = 10 (c0 = 8 as "fine"; 1.1e10 particle-steps).
@@ -331,6 +345,13 @@ PROBLEMS = {
                            ["scheme.name=delta-plus", "scheme.integrator=leap-frog", "scheme.density_diffusion=antuono",
                             "particles.dp=0.0125", "particles.h_over_dp=2.5", "fluid.c0=23.5", "time.dt_factor=0.2",
                             "time.end=60"])],
+            # scheme.pair_precision: the leap-frog sweep's minute in double and
+            # in single precision.
+            "single": [(f"delta-plus leap-frog {p} 60 s",
+                        ["scheme.name=delta-plus", "scheme.integrator=leap-frog", "scheme.density_diffusion=antuono",
+                         "particles.dp=0.0125", "particles.h_over_dp=2.5", "fluid.c0=23.5", "time.dt_factor=0.2",
+                         "time.end=60", f"scheme.pair_precision={p}"])
+                       for p in ("double", "single")],
             "leap-frog-fourtakas": [(f"delta-plus {i} fourtakas 60 s",
                                      ["scheme.name=delta-plus", f"scheme.integrator={i}",
                                       "scheme.density_diffusion=fourtakas", "particles.dp=0.0125",

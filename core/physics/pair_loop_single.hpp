@@ -1,0 +1,354 @@
+/// \file pair_loop_single.hpp
+/// The pair loop in single precision (scene key scheme.pair_precision =
+/// "single"): the cell-list loop of pair_loop.hpp with each pair's terms in
+/// float, eight to a vector where the double loop has four.
+///
+/// A cell's candidates (its stencil's particles, in the double loop's
+/// order) are staged once for all of its particles: positions relative to
+/// the cell's lower corner, so that a float holds r_a - r_b to about 1e-7
+/// of the kernel's support wherever the cell lies (absolute coordinates in
+/// float would hold 11 m of flume to 1e-6 m, 4e-4 of a 2.5 mm particle
+/// spacing), and the columns the terms read (term_inputs), in float. The
+/// pairs are then found, blocked and summed as in the double loop: every
+/// particle's pairs in the same (stencil cell, owned before halo, id)
+/// order, each pair's share in float, the lanes in double. So the sums do
+/// not depend on the thread count or the ranks (the cells' corners come
+/// from the grid every process shares), and differ from the double loop's
+/// by the float rounding of each share (about 1e-7 of it; test
+/// PairLoopSingle.*). The particles' state, the integration and the wall
+/// images stay in double.
+#pragma once
+
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <type_traits>
+
+#include "core/physics/pair_loop.hpp"
+
+namespace reefsph {
+
+namespace detail {
+
+/// The columns a term list reads (Terms::inputs); all of them for a term
+/// that does not say.
+template <class Terms>
+constexpr unsigned term_inputs() {
+  if constexpr (requires { Terms::inputs; })
+    return Terms::inputs;
+  else
+    return kInV | kInRho | kInP | kInM | kInGrho | kInL;
+}
+
+/// Candidates tested together in single precision (one AVX2 vector).
+constexpr int kSingleWidth = 8;
+
+/// What a staged candidate carries besides its position, in the order of
+/// its record: velocity, density, pressure, mass, renormalised density
+/// gradient (2D: seven floats and a zero, one 32-byte vector).
+enum StagedField : int { kSV = 0, kSRho = 2, kSP = 3, kSM = 4, kSGrho = 5, kSFields = 8 };
+
+/// The candidates of one cell staged in float: as CellCandidates, with each
+/// candidate's columns as a record of kSFields floats beside its position,
+/// so that a block's neighbours are loaded a whole record at a time. Left
+/// unset on construction (it lives on the stack of every cell's
+/// iteration); only [0, n) is read.
+template <int D>
+struct StagedCandidates {
+  static_assert(D == 2, "the single-precision loop is two-dimensional");
+  static constexpr int kCapacity = 1024;
+  alignas(64) float x[D][kCapacity];
+  alignas(64) float rec[kCapacity][kSFields];
+  int n;
+  int self;                              // the staged index of the cell's first owned particle
+  StagedCandidates() : n(0), self(0) {}  // NOLINT(cppcoreguidelines-pro-type-member-init): see above
+
+  /// Stage the candidates of cell r's stencil, reading the columns `inputs`
+  /// names from f (the others are staged as zeros); false (and nothing
+  /// usable) when they do not fit.
+  bool gather(const CellList<D>& cells, const FieldView<D>& f, std::size_t r, unsigned inputs) {
+    const auto stencil = cells.stencil(r);
+    std::size_t total = 0;
+    for (const auto nb : stencil) {
+      if (nb < 0) continue;
+      const auto c = static_cast<std::size_t>(nb);
+      total += (cells.end(c) - cells.begin(c)) + (cells.halo_end(c) - cells.halo_begin(c));
+    }
+    if (total + kSingleWidth > static_cast<std::size_t>(kCapacity)) return false;
+    const auto cc = cells.cell_coords(r);
+    double corner[D];
+    for (int d = 0; d < D; ++d) corner[d] = cells.grid().origin[d] + cc[d] * cells.grid().cell;
+    const bool v = inputs & kInV, rho = inputs & kInRho, p = inputs & kInP, m = inputs & kInM, g = inputs & kInGrho;
+    n = 0;
+    auto copy = [&](std::uint32_t b0, std::uint32_t b1) {
+      for (std::uint32_t i = b0; i < b1; ++i, ++n) {
+        for (int d = 0; d < D; ++d) x[d][n] = static_cast<float>(f.x[d][i] - corner[d]);
+        float* e = rec[n];
+        e[kSV] = v ? static_cast<float>(f.v[0][i]) : 0.0f;
+        e[kSV + 1] = v ? static_cast<float>(f.v[1][i]) : 0.0f;
+        e[kSRho] = rho ? static_cast<float>(f.rho[i]) : 0.0f;
+        e[kSP] = p ? static_cast<float>(f.p[i]) : 0.0f;
+        e[kSM] = m ? static_cast<float>(f.m[i]) : 0.0f;
+        e[kSGrho] = g ? static_cast<float>(f.grho[0][i]) : 0.0f;
+        e[kSGrho + 1] = g ? static_cast<float>(f.grho[1][i]) : 0.0f;
+        e[7] = 0.0f;
+      }
+    };
+    for (const auto nb : stencil) {
+      if (nb < 0) continue;
+      const auto c = static_cast<std::size_t>(nb);
+      if (c == r) self = n;
+      copy(cells.begin(c), cells.end(c));
+      copy(cells.halo_begin(c), cells.halo_end(c));
+    }
+    // Whole groups of kSingleWidth, the padding at infinity (never within
+    // the support, so never a pair).
+    for (; n % kSingleWidth != 0; ++n)
+      for (int d = 0; d < D; ++d) x[d][n] = std::numeric_limits<float>::infinity();
+    return true;
+  }
+};
+
+/// The pairs of one staged particle within the support, a block at a time:
+/// the neighbours' staged indices, positions and r^2 as the candidate test
+/// found them, then their records turned into columns (one row per
+/// field), with particle a itself at index kA of every row.
+struct SingleBlock {
+  static constexpr int kRow = kBlock + 2 * kSingleWidth;
+  static constexpr int kA = kBlock + kSingleWidth;  // particle a's slot
+  alignas(64) std::uint32_t k[kRow];
+  alignas(64) float x[2][kRow];
+  alignas(64) float r2[kRow];
+  alignas(64) float F[kRow];
+  alignas(64) float W[kRow];
+  alignas(64) float col[kSFields][kRow];
+  int n;
+  SingleBlock() : n(0) {}  // NOLINT(cppcoreguidelines-pro-type-member-init): only what is written is read
+  /// The columns as the terms read them: pair j's neighbour at index j,
+  /// particle a at index kA.
+  FieldView<2, float> view() const {
+    FieldView<2, float> f{};
+    for (int d = 0; d < 2; ++d) {
+      f.x[d] = x[d];
+      f.v[d] = col[kSV + d];
+      f.grho[d] = col[kSGrho + d];
+    }
+    f.rho = col[kSRho];
+    f.p = col[kSP];
+    f.m = col[kSM];
+    return f;  // L stays null: the gradient correction has no single-precision pass
+  }
+};
+
+/// Gathers the pairs of staged particle a from its cell's staged candidates,
+/// evaluates the kernel in float for each full block, turns the block's
+/// records into columns and feeds the summer.
+template <int D, class Kernel, class Terms>
+struct SingleGatherer {
+  const StagedCandidates<D>& c;
+  const Kernel& kernel;
+  const Terms& terms;
+  float s2;
+  int a;  // staged index
+  // The reference forms only (candidates_scalar, columns_scalar), which the
+  // vector forms are tested against: the same blocks, bit for bit.
+  bool scalar;
+  SingleBlock blk;
+  Summer<D, Terms, float> sum;
+
+  SingleGatherer(const StagedCandidates<D>& c_, const Kernel& k, const Terms& t, float s2_, int a_,
+                 bool scalar_ = false)
+      : c(c_), kernel(k), terms(t), s2(s2_), a(a_), scalar(scalar_) {}
+
+  void candidates() {
+#ifdef REEFSPH_SIMD_CANDIDATES
+    if (!scalar) {
+      candidates_simd();
+      return;
+    }
+#endif
+    candidates_scalar();
+  }
+  /// The reference: one candidate at a time, branch-free.
+  void candidates_scalar() {
+    for (int k = 0; k < c.n; ++k) {
+      float r2 = 0.0f;
+      for (int d = 0; d < D; ++d) {
+        const float dx = c.x[d][a] - c.x[d][k];
+        r2 += dx * dx;
+      }
+      blk.k[blk.n] = static_cast<std::uint32_t>(k);
+      for (int d = 0; d < D; ++d) blk.x[d][blk.n] = c.x[d][k];
+      blk.r2[blk.n] = r2;
+      blk.n += r2 < s2 ? 1 : 0;
+      if (blk.n == kBlock) flush();
+    }
+  }
+  /// Turn the records of pairs [0, m) (whole groups) into the block's
+  /// columns, one field a row: the reference, a float at a time.
+  void columns_scalar(int m) {
+    for (int j = 0; j < m; ++j)
+      for (int e = 0; e < kSFields; ++e) blk.col[e][j] = c.rec[blk.k[j]][e];
+  }
+#ifdef REEFSPH_SIMD_CANDIDATES
+  /// Eight candidates at a time (AVX2): r^2 as the scalar form computes it,
+  /// the ones within the support packed to the block's end by a permutation
+  /// looked up from the mask (the same for the r^2, the positions and the
+  /// indices, all 32 bits wide). A block is flushed at exactly kBlock pairs,
+  /// the pairs past it carried into the next: the scalar form's blocks.
+  void candidates_simd() {
+    const __m256 xa = _mm256_set1_ps(c.x[0][a]), ya = _mm256_set1_ps(c.x[1][a]), lim = _mm256_set1_ps(s2);
+    const __m256i step = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    int n = blk.n;
+    for (int k = 0; k < c.n; k += kSingleWidth) {
+      const __m256 xb = _mm256_load_ps(c.x[0] + k), yb = _mm256_load_ps(c.x[1] + k);
+      const __m256 dx = _mm256_sub_ps(xa, xb);
+      const __m256 dy = _mm256_sub_ps(ya, yb);
+      const __m256 r2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
+      const int m = _mm256_movemask_ps(_mm256_cmp_ps(r2, lim, _CMP_LT_OQ));
+      const __m256i lanes =
+          _mm256_load_si256(reinterpret_cast<const __m256i*>(kPack[static_cast<std::size_t>(m)].data()));
+      _mm256_storeu_ps(blk.r2 + n, _mm256_permutevar8x32_ps(r2, lanes));
+      _mm256_storeu_ps(blk.x[0] + n, _mm256_permutevar8x32_ps(xb, lanes));
+      _mm256_storeu_ps(blk.x[1] + n, _mm256_permutevar8x32_ps(yb, lanes));
+      const __m256i ids = _mm256_add_epi32(_mm256_set1_epi32(k), step);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(blk.k + n), _mm256_permutevar8x32_epi32(ids, lanes));
+      n += std::popcount(static_cast<unsigned>(m));
+      if (n >= kBlock) {
+        blk.n = kBlock;
+        flush();
+        for (int j = kBlock; j < n; ++j) {
+          blk.k[j - kBlock] = blk.k[j];
+          blk.x[0][j - kBlock] = blk.x[0][j];
+          blk.x[1][j - kBlock] = blk.x[1][j];
+          blk.r2[j - kBlock] = blk.r2[j];
+        }
+        n -= kBlock;
+      }
+    }
+    blk.n = n;
+  }
+  /// The same as columns_scalar(m), eight records at a time: loaded whole
+  /// and transposed (the same floats in the same places).
+  void columns_simd(int m) {
+    static_assert(kSFields == 8, "a record is one vector of eight floats");
+    for (int q = 0; q < m; q += 8) {
+      __m256 r[8];
+      for (int l = 0; l < 8; ++l) r[l] = _mm256_load_ps(c.rec[blk.k[q + l]]);
+      const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+      const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+      const __m256 t4 = _mm256_unpacklo_ps(r[4], r[5]), t5 = _mm256_unpackhi_ps(r[4], r[5]);
+      const __m256 t6 = _mm256_unpacklo_ps(r[6], r[7]), t7 = _mm256_unpackhi_ps(r[6], r[7]);
+      const __m256 u0 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0));
+      const __m256 u1 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
+      const __m256 u2 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0));
+      const __m256 u3 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2));
+      const __m256 u4 = _mm256_shuffle_ps(t4, t6, _MM_SHUFFLE(1, 0, 1, 0));
+      const __m256 u5 = _mm256_shuffle_ps(t4, t6, _MM_SHUFFLE(3, 2, 3, 2));
+      const __m256 u6 = _mm256_shuffle_ps(t5, t7, _MM_SHUFFLE(1, 0, 1, 0));
+      const __m256 u7 = _mm256_shuffle_ps(t5, t7, _MM_SHUFFLE(3, 2, 3, 2));
+      _mm256_store_ps(blk.col[0] + q, _mm256_permute2f128_ps(u0, u4, 0x20));
+      _mm256_store_ps(blk.col[1] + q, _mm256_permute2f128_ps(u1, u5, 0x20));
+      _mm256_store_ps(blk.col[2] + q, _mm256_permute2f128_ps(u2, u6, 0x20));
+      _mm256_store_ps(blk.col[3] + q, _mm256_permute2f128_ps(u3, u7, 0x20));
+      _mm256_store_ps(blk.col[4] + q, _mm256_permute2f128_ps(u0, u4, 0x31));
+      _mm256_store_ps(blk.col[5] + q, _mm256_permute2f128_ps(u1, u5, 0x31));
+      _mm256_store_ps(blk.col[6] + q, _mm256_permute2f128_ps(u2, u6, 0x31));
+      _mm256_store_ps(blk.col[7] + q, _mm256_permute2f128_ps(u3, u7, 0x31));
+    }
+  }
+  /// For each 8-bit mask, the permutation that packs its lanes to the front.
+  static constexpr std::array<std::array<int, 8>, 256> make_pack() {
+    std::array<std::array<int, 8>, 256> t{};
+    for (int m = 0; m < 256; ++m) {
+      int k = 0;
+      for (int l = 0; l < 8; ++l)
+        if ((m >> l) & 1) t[m][k++] = l;
+    }
+    return t;
+  }
+  alignas(32) static constexpr std::array<std::array<int, 8>, 256> kPack = make_pack();
+#endif
+  void flush() {
+    const int n = blk.n;
+    // Whole groups: the pairs past n are the particle with itself (dx = 0)
+    // at F = W = 0, whose shares are zero.
+    const int m = (n + kSingleWidth - 1) / kSingleWidth * kSingleWidth;
+    for (int j = n; j < m; ++j) {
+      blk.k[j] = static_cast<std::uint32_t>(a);
+      for (int d = 0; d < D; ++d) blk.x[d][j] = c.x[d][a];
+      blk.r2[j] = 0.0f;
+    }
+    for (int j = 0; j < m; ++j) {
+      const float r = std::sqrt(blk.r2[j]);
+      blk.F[j] = j < n ? kernel.F(r) : 0.0f;
+      if constexpr (Terms::needs_W) blk.W[j] = j < n ? kernel.W(r) : 0.0f;
+    }
+#ifdef REEFSPH_SIMD_CANDIDATES
+    if (!scalar)
+      columns_simd(m);
+    else
+#endif
+      columns_scalar(m);
+    for (int d = 0; d < D; ++d) blk.x[d][SingleBlock::kA] = c.x[d][a];
+    for (int e = 0; e < kSFields; ++e) blk.col[e][SingleBlock::kA] = c.rec[a][e];
+    sum.add_block(blk.view(), SingleBlock::kA, blk.F, blk.W, n, terms);
+    blk.n = 0;
+  }
+};
+
+}  // namespace detail
+
+/// pair_loop() with each pair's terms in single precision: for every owned
+/// particle a (in cell order), `terms` over its neighbours within the
+/// support in the double loop's order, then store(a, acc) with the sums in
+/// double. A cell whose stencil holds more than the staging's capacity
+/// (about 110 particles a cell) runs the double loop for its particles.
+template <int D, class Kernel, class Terms, class Store>
+void pair_loop_single(const CellList<D>& cells, const FieldView<D>& f, const Kernel& kernel, const Terms& terms,
+                      Store&& store, Threading threading) {
+  const double s2 = kernel.support() * kernel.support();
+  const auto s2f = static_cast<float>(s2);
+  constexpr unsigned inputs = detail::term_inputs<Terms>();
+  auto one_cell = [&](std::size_t r) {
+    const auto b0 = cells.begin(r);
+    const auto e0 = cells.end(r);
+    if (b0 == e0) return;
+    detail::StagedCandidates<D> staged;
+    if (!staged.gather(cells, f, r, inputs)) {
+      detail::NoObserver none;
+      for (auto a = b0; a < e0; ++a) {
+        detail::Gatherer<D, Kernel, Terms, detail::NoObserver> g(f, kernel, terms, none, s2, a);
+        for (const auto nb : cells.stencil(r)) {
+          if (nb < 0) continue;
+          const auto cell = static_cast<std::size_t>(nb);
+          g.candidates(cells.begin(cell), cells.end(cell));
+          g.candidates(cells.halo_begin(cell), cells.halo_end(cell));
+        }
+        g.flush();
+        store(static_cast<std::size_t>(a), g.sum.total());
+      }
+      return;
+    }
+    for (auto a = b0; a < e0; ++a) {
+      detail::SingleGatherer<D, Kernel, Terms> g(staged, kernel, terms, s2f, staged.self + static_cast<int>(a - b0));
+      g.candidates();
+      g.flush();
+      store(static_cast<std::size_t>(a), g.sum.total());
+    }
+  };
+#pragma omp parallel if (threading == Threading::openmp)
+  {
+#ifdef _OPENMP
+    const auto [first, last] = cells.share(omp_get_thread_num(), omp_get_num_threads());
+#else
+    const auto [first, last] = cells.share(0, 1);
+#endif
+    for (std::size_t r = first; r < last; ++r) one_cell(r);
+  }
+}
+
+}  // namespace reefsph
