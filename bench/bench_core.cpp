@@ -16,6 +16,7 @@
 #include "core/particles/neighbour_list.hpp"
 #include "core/physics/kernels.hpp"
 #include "core/physics/pair_loop.hpp"
+#include "core/physics/pair_loop_single.hpp"
 
 using namespace reefsph;
 
@@ -199,6 +200,29 @@ void BM_FusedPassConventional(benchmark::State& state) {
                    LaminarViscosity<2>{4.96333, 1e-3, kEta2}, Continuity<2>{}}});
 }
 BENCHMARK(BM_FusedPassConventional)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The leap-frog's one delta-plus pass (eq. (5), the viscosity, continuity,
+// Antuono's diffusion, the renormalisation sums), in double and with its
+// pair terms in single precision (scheme.pair_precision).
+using DeltaPlusFused = TermList<2, PressureEnergyConsistent<2>, ArtificialViscosity<2>, Continuity<2>,
+                                DeltaDiffusion<2, true>, RenormalisationSums<2>>;
+const DeltaPlusFused kDeltaPlusFused{{PressureEnergyConsistent<2>{}, ArtificialViscosity<2>{0.1, kH, kEta2},
+                                      Continuity<2>{}, DeltaDiffusion<2, true>{0.1, kH, kC0},
+                                      RenormalisationSums<2>{}}};
+
+void BM_FusedPassDeltaPlus(benchmark::State& state) { pass(state, kDeltaPlusFused); }
+BENCHMARK(BM_FusedPassDeltaPlus)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FusedPassDeltaPlusSingle(benchmark::State& state) {
+  Setup s(state);
+  auto store = [&](std::size_t a, const Accumulator<2>& acc) { s.out[a] = acc.a[0] + acc.drho + acc.M[0]; };
+  for (auto _ : state) {
+    pair_loop_single<2>(s.b.cells, s.f, s.k, kDeltaPlusFused, store, s.th);
+    benchmark::ClobberMemory();
+  }
+  rates(state, s.b, pairs_of(s.b, s.k));
+}
+BENCHMARK(BM_FusedPassDeltaPlusSingle)->ArgsProduct(kSizes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
