@@ -201,6 +201,16 @@ class CellList {
   std::span<const std::int32_t> stencil(std::size_t r) const {
     return {stencil_.data() + r * kStencil, static_cast<std::size_t>(kStencil)};
   }
+  /// Particles, owned and halo, in the cells of `stencil`.
+  std::size_t stencil_particles(std::span<const std::int32_t> stencil) const {
+    std::size_t total = 0;
+    for (const auto nb : stencil) {
+      if (nb < 0) continue;
+      const auto c = static_cast<std::size_t>(nb);
+      total += (end(c) - begin(c)) + (halo_end(c) - halo_begin(c));
+    }
+    return total;
+  }
   /// The permutation applied by the last build(): new[i] = old[perm[i]].
   std::span<const std::uint32_t> last_permutation() const { return perm_; }
 

@@ -69,13 +69,7 @@ struct CellCandidates {
   /// The candidates of the stencil cells around a cell; false (and nothing
   /// usable) when they do not fit.
   bool gather(const CellList<D>& cells, const FieldView<D>& f, std::span<const std::int32_t> stencil) {
-    std::size_t total = 0;
-    for (const auto nb : stencil) {
-      if (nb < 0) continue;
-      const auto c = static_cast<std::size_t>(nb);
-      total += (cells.end(c) - cells.begin(c)) + (cells.halo_end(c) - cells.halo_begin(c));
-    }
-    if (total + kCandidateWidth > static_cast<std::size_t>(kCapacity)) return false;
+    if (cells.stencil_particles(stencil) + kCandidateWidth > static_cast<std::size_t>(kCapacity)) return false;
     n = 0;
     auto copy = [&](std::uint32_t b0, std::uint32_t b1) {
       for (std::uint32_t i = b0; i < b1; ++i, ++n) {
@@ -130,6 +124,16 @@ struct Gatherer {
     }
 #endif
     candidates_scalar(b0, b1);
+  }
+  /// The candidates of a stencil's cells, range by range (owned, then halo):
+  /// the form of a cell whose candidates do not fit a CellCandidates.
+  void stencil_ranges(const CellList<D>& cells, std::span<const std::int32_t> stencil) {
+    for (const auto nb : stencil) {
+      if (nb < 0) continue;
+      const auto cell = static_cast<std::size_t>(nb);
+      candidates(cells.begin(cell), cells.end(cell));
+      candidates(cells.halo_begin(cell), cells.halo_end(cell));
+    }
   }
   /// The candidates of a cell's list, as candidates() would take them from
   /// the stencil's ranges.
@@ -274,6 +278,25 @@ struct Gatherer {
   }
 };
 
+/// one_cell(r) for every cell r. Each thread takes a contiguous share of the
+/// cells holding an equal share of the particles: the particles the loops
+/// over particles (schedule static) gave it, so it reads mostly what it
+/// wrote. Cells handed out in chunks of 64 to whichever thread was free (the
+/// schedule until 2026-12-22) cost two threads a tenth of their speed in
+/// contention between the cores (perf/speed.md).
+template <int D, class OneCell>
+void for_each_cell(const CellList<D>& cells, Threading threading, OneCell&& one_cell) {
+#pragma omp parallel if (threading == Threading::openmp)
+  {
+#ifdef _OPENMP
+    const auto [first, last] = cells.share(omp_get_thread_num(), omp_get_num_threads());
+#else
+    const auto [first, last] = cells.share(0, 1);
+#endif
+    for (std::size_t r = first; r < last; ++r) one_cell(r);
+  }
+}
+
 }  // namespace detail
 
 /// For every owned particle a (in cell order), accumulate `terms` over all
@@ -294,35 +317,15 @@ void pair_loop(const CellList<D>& cells, const FieldView<D>& f, const Kernel& ke
     for (auto a = b0; a < e0; ++a) {
       detail::Gatherer<D, Kernel, Terms, std::remove_reference_t<Observer>> g(f, kernel, terms, observer, s2, a);
       observer.begin(a);
-      if (fits) {
+      if (fits)
         g.candidates(listed);
-      } else {
-        for (const auto nb : stencil) {
-          if (nb < 0) continue;
-          const auto cell = static_cast<std::size_t>(nb);
-          g.candidates(cells.begin(cell), cells.end(cell));
-          g.candidates(cells.halo_begin(cell), cells.halo_end(cell));
-        }
-      }
+      else
+        g.stencil_ranges(cells, stencil);
       g.flush();
       store(static_cast<std::size_t>(a), g.sum.total());
     }
   };
-  // Each thread takes a contiguous share of the cells holding an equal share
-  // of the particles: the particles the loops over particles (schedule
-  // static) gave it, so it reads mostly what it wrote. Cells handed out in
-  // chunks of 64 to whichever thread was free (the schedule until
-  // 2026-12-22) cost two threads a tenth of their speed in contention
-  // between the cores (perf/speed.md).
-#pragma omp parallel if (threading == Threading::openmp)
-  {
-#ifdef _OPENMP
-    const auto [first, last] = cells.share(omp_get_thread_num(), omp_get_num_threads());
-#else
-    const auto [first, last] = cells.share(0, 1);
-#endif
-    for (std::size_t r = first; r < last; ++r) one_cell(r);
-  }
+  detail::for_each_cell(cells, threading, one_cell);
 }
 
 /// Reference: every owned a against every particle b in [0, n_total), one

@@ -71,13 +71,7 @@ struct StagedCandidates {
   /// usable) when they do not fit.
   bool gather(const CellList<D>& cells, const FieldView<D>& f, std::size_t r, unsigned inputs) {
     const auto stencil = cells.stencil(r);
-    std::size_t total = 0;
-    for (const auto nb : stencil) {
-      if (nb < 0) continue;
-      const auto c = static_cast<std::size_t>(nb);
-      total += (cells.end(c) - cells.begin(c)) + (cells.halo_end(c) - cells.halo_begin(c));
-    }
-    if (total + kSingleWidth > static_cast<std::size_t>(kCapacity)) return false;
+    if (cells.stencil_particles(stencil) + kSingleWidth > static_cast<std::size_t>(kCapacity)) return false;
     const auto cc = cells.cell_coords(r);
     double corner[D];
     for (int d = 0; d < D; ++d) corner[d] = cells.grid().origin[d] + cc[d] * cells.grid().cell;
@@ -322,12 +316,7 @@ void pair_loop_single(const CellList<D>& cells, const FieldView<D>& f, const Ker
       detail::NoObserver none;
       for (auto a = b0; a < e0; ++a) {
         detail::Gatherer<D, Kernel, Terms, detail::NoObserver> g(f, kernel, terms, none, s2, a);
-        for (const auto nb : cells.stencil(r)) {
-          if (nb < 0) continue;
-          const auto cell = static_cast<std::size_t>(nb);
-          g.candidates(cells.begin(cell), cells.end(cell));
-          g.candidates(cells.halo_begin(cell), cells.halo_end(cell));
-        }
+        g.stencil_ranges(cells, cells.stencil(r));
         g.flush();
         store(static_cast<std::size_t>(a), g.sum.total());
       }
@@ -340,15 +329,7 @@ void pair_loop_single(const CellList<D>& cells, const FieldView<D>& f, const Ker
       store(static_cast<std::size_t>(a), g.sum.total());
     }
   };
-#pragma omp parallel if (threading == Threading::openmp)
-  {
-#ifdef _OPENMP
-    const auto [first, last] = cells.share(omp_get_thread_num(), omp_get_num_threads());
-#else
-    const auto [first, last] = cells.share(0, 1);
-#endif
-    for (std::size_t r = first; r < last; ++r) one_cell(r);
-  }
+  detail::for_each_cell(cells, threading, one_cell);
 }
 
 }  // namespace reefsph
