@@ -89,7 +89,10 @@ set(FLUME_SETS_delta-plus --set scheme.name=delta-plus --set particles.dp=0.0077
 set(FLUME_SETS_improved --set scheme.name=improved)
 set(FLUME_SETS_conventional --set scheme.name=conventional)
 set(FLUME_SETS_second-order ${FLUME_SETS_delta-plus} --set wave.generation=second-order)
-foreach(scheme improved conventional delta-plus second-order)
+# "single": delta-plus's run with its pair terms in single precision
+# (scheme.pair_precision), read against the double one.
+set(FLUME_SETS_single ${FLUME_SETS_delta-plus} --set scheme.pair_precision=single)
+foreach(scheme improved conventional delta-plus second-order single)
   add_test(NAME flat_flume_${scheme}
            COMMAND reefsph run "${CMAKE_CURRENT_SOURCE_DIR}/scenes/flat-flume.toml"
                    ${FLUME_SETS_${scheme}} --threads 1 --out "${FLUME_RUNS}/${scheme}" --quiet

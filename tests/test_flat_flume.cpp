@@ -170,3 +170,29 @@ TEST(FlatFlume, DeltaPlusKeepsTheWaveOverAWavelength) {
   ASSERT_TRUE(r.contains("coefficient")) << r.dump();
   EXPECT_LT(r.at("coefficient").get<double>(), 0.05);
 }
+
+TEST(FlatFlume, SinglePrecisionPairsCarryTheWaveAsDouble) {
+  // The same run with the pair terms in float: its rounding (about 1e-6 of
+  // each pair's share) makes another realisation of the same flow, not
+  // another wave. Measured (2026-12-24): the first harmonic within 0.53% of
+  // the double run's at every gauge of the array (mean +0.06%), zero
+  // up-crossing heights of two or three waves within 1.3%, the loss W2 -> G2
+  // 4.74% against 4.81%. Bounds: the first harmonic within 2% everywhere (a
+  // margin of four; a staged column wrong or a neighbour lost changes the
+  // wave by far more) and the double run's own bound on the loss.
+  const auto d = waves("delta-plus"), s = waves("single");
+  int compared = 0;
+  for (const auto& [name, g] : d.at("gauges").items()) {
+    if (!g.contains("harmonic_heights")) continue;
+    const auto& gs = s.at("gauges").at(name);
+    ASSERT_TRUE(gs.contains("harmonic_heights")) << name;
+    const double hd = g.at("harmonic_heights").at(0).get<double>(), hs = gs.at("harmonic_heights").at(0).get<double>();
+    EXPECT_NEAR(hs / hd, 1.0, 0.02) << name;
+    ++compared;
+  }
+  EXPECT_GE(compared, 25);
+  const double loss = 1.0 - mean(s, "G2", "mean_height", 2) / mean(s, "W2", "mean_height", 3);
+  RecordProperty("loss_per_wavelength_single", std::to_string(loss));
+  EXPECT_LT(loss, 0.06);
+  EXPECT_GT(loss, -0.03);
+}
