@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -178,7 +180,7 @@ TEST(PairLoopSingle, HaloNeighboursAreStagedLikeOwnedOnes) {
   expect_within_float_rounding(ps, cl, WendlandC2<2>{kH}, delta_plus_terms());
 }
 
-TEST(PairLoopSingle, VectorFormsGiveTheScalarFormsBlocksBitForBit) {
+TEST(PairLoopSingle, VectorFormsGiveTheScalarFormsRecordsAndBlocksBitForBit) {
   ParticleSet<2> ps = cloud(5, 100);
   const CellList<2> cl = cells_for(ps);
   const WendlandC2<2> k{kH};
@@ -187,8 +189,15 @@ TEST(PairLoopSingle, VectorFormsGiveTheScalarFormsBlocksBitForBit) {
   int particles = 0;
   for (std::size_t r = 0; r < cl.cells(); ++r) {
     if (cl.begin(r) == cl.end(r)) continue;
-    detail::StagedCandidates<2> staged;
-    ASSERT_TRUE(staged.gather(cl, field_view(ps), r, DeltaPlusTerms::inputs));
+    detail::StagedCandidates<2> staged, reference;
+    ASSERT_TRUE(staged.gather<DeltaPlusTerms::inputs>(cl, field_view(ps), r));
+    ASSERT_TRUE(reference.gather<DeltaPlusTerms::inputs>(cl, field_view(ps), r, true));
+    ASSERT_EQ(staged.n, reference.n);
+    ASSERT_EQ(staged.self, reference.self);
+    for (int c = 0; c < staged.n; ++c)
+      for (int e = 0; e < detail::kSFields; ++e)
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(staged.rec[c][e]), std::bit_cast<std::uint32_t>(reference.rec[c][e]))
+            << "cell " << r << ", candidate " << c << ", field " << e;
     for (auto a = cl.begin(r); a < cl.end(r); ++a, ++particles) {
       const int sa = staged.self + static_cast<int>(a - cl.begin(r));
       detail::SingleGatherer<2, WendlandC2<2>, DeltaPlusTerms> vec(staged, k, terms, s2, sa);
@@ -229,7 +238,7 @@ TEST(PairLoopSingle, CrowdedStencilRunsTheDoubleLoop) {
   std::size_t busiest = 0;
   for (std::size_t r = 0; r < cl.cells(); ++r)
     if (cl.end(r) - cl.begin(r) > cl.end(busiest) - cl.begin(busiest)) busiest = r;
-  ASSERT_FALSE(staged.gather(cl, field_view(ps), busiest, DeltaPlusTerms::inputs));
+  ASSERT_FALSE(staged.gather<DeltaPlusTerms::inputs>(cl, field_view(ps), busiest));
   const Rows got = single(ps, cl, k, terms, Threading::serial);
   const Rows ref = reference(ps, k, terms);
   for (auto a = cl.begin(busiest); a < cl.end(busiest); ++a)

@@ -19,6 +19,7 @@
 /// images stay in double.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -26,6 +27,7 @@
 #include <limits>
 #include <span>
 #include <type_traits>
+#include <utility>
 
 #include "core/physics/pair_loop.hpp"
 
@@ -66,44 +68,97 @@ struct StagedCandidates {
   int self;                              // the staged index of the cell's first owned particle
   StagedCandidates() : n(0), self(0) {}  // NOLINT(cppcoreguidelines-pro-type-member-init): see above
 
-  /// Stage the candidates of cell r's stencil, reading the columns `inputs`
+  /// Stage the candidates of cell r's stencil, reading the columns Inputs
   /// names from f (the others are staged as zeros); false (and nothing
-  /// usable) when they do not fit.
-  bool gather(const CellList<D>& cells, const FieldView<D>& f, std::size_t r, unsigned inputs) {
+  /// usable) when they do not fit. scalar: the reference form of the
+  /// records (one float at a time), which the vector form must equal.
+  template <unsigned Inputs>
+  bool gather(const CellList<D>& cells, const FieldView<D>& f, std::size_t r, bool scalar = false) {
     const auto stencil = cells.stencil(r);
     if (cells.stencil_particles(stencil) + kSingleWidth > static_cast<std::size_t>(kCapacity)) return false;
     const auto cc = cells.cell_coords(r);
     double corner[D];
     for (int d = 0; d < D; ++d) corner[d] = cells.grid().origin[d] + cc[d] * cells.grid().cell;
-    const bool v = inputs & kInV, rho = inputs & kInRho, p = inputs & kInP, m = inputs & kInM, g = inputs & kInGrho;
     n = 0;
-    auto copy = [&](std::uint32_t b0, std::uint32_t b1) {
-      for (std::uint32_t i = b0; i < b1; ++i, ++n) {
-        for (int d = 0; d < D; ++d) x[d][n] = static_cast<float>(f.x[d][i] - corner[d]);
-        float* e = rec[n];
-        e[kSV] = v ? static_cast<float>(f.v[0][i]) : 0.0f;
-        e[kSV + 1] = v ? static_cast<float>(f.v[1][i]) : 0.0f;
-        e[kSRho] = rho ? static_cast<float>(f.rho[i]) : 0.0f;
-        e[kSP] = p ? static_cast<float>(f.p[i]) : 0.0f;
-        e[kSM] = m ? static_cast<float>(f.m[i]) : 0.0f;
-        e[kSGrho] = g ? static_cast<float>(f.grho[0][i]) : 0.0f;
-        e[kSGrho + 1] = g ? static_cast<float>(f.grho[1][i]) : 0.0f;
-        e[7] = 0.0f;
-      }
-    };
     for (const auto nb : stencil) {
       if (nb < 0) continue;
       const auto c = static_cast<std::size_t>(nb);
       if (c == r) self = n;
-      copy(cells.begin(c), cells.end(c));
-      copy(cells.halo_begin(c), cells.halo_end(c));
+      for (const auto& [b0, b1] :
+           {std::pair{cells.begin(c), cells.end(c)}, std::pair{cells.halo_begin(c), cells.halo_end(c)}}) {
+        const int len = static_cast<int>(b1 - b0);
+        for (int d = 0; d < D; ++d)
+          for (int i = 0; i < len; ++i) x[d][n + i] = static_cast<float>(f.x[d][b0 + i] - corner[d]);
+        int i = 0;
+#ifdef REEFSPH_SIMD_CANDIDATES
+        if (!scalar) i = records_simd<Inputs>(f, b0, len);
+#endif
+        for (; i < len; ++i) record<Inputs>(f, b0 + i, rec[n + i]);
+        n += len;
+      }
     }
     // Whole groups of kSingleWidth, the padding at infinity (never within
-    // the support, so never a pair).
-    for (; n % kSingleWidth != 0; ++n)
+    // the support, so never a pair) with records of zeros.
+    for (; n % kSingleWidth != 0; ++n) {
       for (int d = 0; d < D; ++d) x[d][n] = std::numeric_limits<float>::infinity();
+      std::fill(rec[n], rec[n] + kSFields, 0.0f);
+    }
     return true;
   }
+
+ private:
+  /// Column c of particle i in float, or zero when Inputs does not name it.
+  template <unsigned Inputs, unsigned In>
+  static float field(const double* c, std::uint32_t i) {
+    if constexpr ((Inputs & In) != 0)
+      return static_cast<float>(c[i]);
+    else
+      return 0.0f;
+  }
+  /// Particle i's record, one float at a time (the reference).
+  template <unsigned Inputs>
+  static void record(const FieldView<D>& f, std::uint32_t i, float* e) {
+    e[kSV] = field<Inputs, kInV>(f.v[0], i);
+    e[kSV + 1] = field<Inputs, kInV>(f.v[1], i);
+    e[kSRho] = field<Inputs, kInRho>(f.rho, i);
+    e[kSP] = field<Inputs, kInP>(f.p, i);
+    e[kSM] = field<Inputs, kInM>(f.m, i);
+    e[kSGrho] = field<Inputs, kInGrho>(f.grho[0], i);
+    e[kSGrho + 1] = field<Inputs, kInGrho>(f.grho[1], i);
+    e[7] = 0.0f;
+  }
+#ifdef REEFSPH_SIMD_CANDIDATES
+  /// Four columns of four particles converted to float (zeros for a column
+  /// Inputs does not name).
+  template <unsigned Inputs, unsigned In>
+  static __m128 four(const double* c, std::uint32_t i) {
+    if constexpr ((Inputs & In) != 0)
+      return _mm256_cvtpd_ps(_mm256_loadu_pd(c + i));
+    else
+      return _mm_setzero_ps();
+  }
+  /// The records of particles [b0, b0 + len) four at a time: each column's
+  /// four values converted together (the same rounding as one at a time)
+  /// and transposed into four records; returns how many it wrote.
+  template <unsigned Inputs>
+  int records_simd(const FieldView<D>& f, std::uint32_t b0, int len) {
+    int i = 0;
+    for (; i + 4 <= len; i += 4) {
+      const std::uint32_t b = b0 + static_cast<std::uint32_t>(i);
+      __m128 lo0 = four<Inputs, kInV>(f.v[0], b), lo1 = four<Inputs, kInV>(f.v[1], b);
+      __m128 lo2 = four<Inputs, kInRho>(f.rho, b), lo3 = four<Inputs, kInP>(f.p, b);
+      __m128 hi0 = four<Inputs, kInM>(f.m, b), hi1 = four<Inputs, kInGrho>(f.grho[0], b);
+      __m128 hi2 = four<Inputs, kInGrho>(f.grho[1], b), hi3 = _mm_setzero_ps();
+      _MM_TRANSPOSE4_PS(lo0, lo1, lo2, lo3);
+      _MM_TRANSPOSE4_PS(hi0, hi1, hi2, hi3);
+      _mm256_store_ps(rec[n + i], _mm256_set_m128(hi0, lo0));
+      _mm256_store_ps(rec[n + i + 1], _mm256_set_m128(hi1, lo1));
+      _mm256_store_ps(rec[n + i + 2], _mm256_set_m128(hi2, lo2));
+      _mm256_store_ps(rec[n + i + 3], _mm256_set_m128(hi3, lo3));
+    }
+    return i;
+  }
+#endif
 };
 
 /// The pairs of one staged particle within the support, a block at a time:
@@ -312,7 +367,7 @@ void pair_loop_single(const CellList<D>& cells, const FieldView<D>& f, const Ker
     const auto e0 = cells.end(r);
     if (b0 == e0) return;
     detail::StagedCandidates<D> staged;
-    if (!staged.gather(cells, f, r, inputs)) {
+    if (!staged.template gather<inputs>(cells, f, r)) {
       detail::NoObserver none;
       for (auto a = b0; a < e0; ++a) {
         detail::Gatherer<D, Kernel, Terms, detail::NoObserver> g(f, kernel, terms, none, s2, a);
