@@ -14,9 +14,10 @@
 /// order, each pair's share in float, the lanes in double. So the sums do
 /// not depend on the thread count or the ranks (the cells' corners come
 /// from the grid every process shares), and differ from the double loop's
-/// by the float rounding of each share (about 1e-7 of it; test
-/// PairLoopSingle.*). The particles' state, the integration and the wall
-/// images stay in double.
+/// by the float rounding of each share (about 1e-6 of it, 1e-5 where a
+/// share takes the difference of two densities; test PairLoopSingle.*).
+/// The particles' state, the integration and the wall images stay in
+/// double.
 #pragma once
 
 #include <algorithm>
@@ -362,6 +363,7 @@ void pair_loop_single(const CellList<D>& cells, const FieldView<D>& f, const Ker
   const double s2 = kernel.support() * kernel.support();
   const auto s2f = static_cast<float>(s2);
   constexpr unsigned inputs = detail::term_inputs<Terms>();
+  static_assert((inputs & kInL) == 0, "a record has no corrected-gradient matrix: the correction runs in double");
   auto one_cell = [&](std::size_t r) {
     const auto b0 = cells.begin(r);
     const auto e0 = cells.end(r);
