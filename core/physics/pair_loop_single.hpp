@@ -8,7 +8,7 @@
 /// the cell's lower corner, so that a float holds r_a - r_b to about 1e-7
 /// of the kernel's support wherever the cell lies (absolute coordinates in
 /// float would hold 11 m of flume to 1e-6 m, 4e-4 of a 2.5 mm particle
-/// spacing), and the columns the terms read (term_inputs), in float. The
+/// spacing), and the columns the terms read (Terms::inputs), in float. The
 /// pairs are then found, blocked and summed as in the double loop: every
 /// particle's pairs in the same (stencil cell, owned before halo, id)
 /// order, each pair's share in float, the lanes in double. So the sums do
@@ -35,16 +35,6 @@
 namespace reefsph {
 
 namespace detail {
-
-/// The columns a term list reads (Terms::inputs); all of them for a term
-/// that does not say.
-template <class Terms>
-constexpr unsigned term_inputs() {
-  if constexpr (requires { Terms::inputs; })
-    return Terms::inputs;
-  else
-    return kInV | kInRho | kInP | kInM | kInGrho | kInL;
-}
 
 /// Candidates tested together in single precision (one AVX2 vector).
 constexpr int kSingleWidth = 8;
@@ -362,7 +352,7 @@ void pair_loop_single(const CellList<D>& cells, const FieldView<D>& f, const Ker
                       Store&& store, Threading threading) {
   const double s2 = kernel.support() * kernel.support();
   const auto s2f = static_cast<float>(s2);
-  constexpr unsigned inputs = detail::term_inputs<Terms>();
+  constexpr unsigned inputs = Terms::inputs;
   static_assert((inputs & kInL) == 0, "a record has no corrected-gradient matrix: the correction runs in double");
   auto one_cell = [&](std::size_t r) {
     const auto b0 = cells.begin(r);

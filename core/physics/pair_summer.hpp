@@ -39,10 +39,8 @@ class Summer {
   /// terms need it) already evaluated.
   void add(const FieldView<D, R>& f, std::size_t a, const std::uint32_t* b, const R* F, const R* W, int n,
            const Terms& terms) {
-    add_pairs(f, a, b, n, terms, [&](int j, PairGeom<D, R>& g) {
-      g.F = F[j];
-      g.W = Terms::needs_W ? W[j] : R(0);
-    });
+    static_assert(kGroup == 1, "float blocks run to whole groups: add_block(), whose caller pads them");
+    add_pairs(f, a, b, n, terms, given(F, W));
   }
   /// The pairs (a, j) for j < n of a view whose columns hold the block's
   /// neighbours in pair order and particle a at index a (the
@@ -51,10 +49,7 @@ class Summer {
   /// columns, run to whole groups of kGroup, the pairs past n being the
   /// particle with itself at F = W = 0.
   void add_block(const FieldView<D, R>& f, std::size_t a, const R* F, const R* W, int n, const Terms& terms) {
-    add_pairs<true>(f, a, nullptr, n, terms, [&](int j, PairGeom<D, R>& g) {
-      g.F = F[j];
-      g.W = Terms::needs_W ? W[j] : R(0);
-    });
+    add_pairs<true>(f, a, nullptr, n, terms, given(F, W));
   }
   /// The same with F (and W) evaluated from `kernel` at each pair's r, in the
   /// loop over the pairs (a replay, which has no r^2 of its own): the values
@@ -62,6 +57,7 @@ class Summer {
   template <class Kernel>
   void add_evaluating(const FieldView<D, R>& f, std::size_t a, const std::uint32_t* b, const Kernel& kernel, int n,
                       const Terms& terms) {
+    static_assert(kGroup == 1, "float blocks run to whole groups: add_block(), whose caller pads them");
     add_pairs(f, a, b, n, terms, [&](int, PairGeom<D, R>& g) {
       const R r = std::sqrt(g.r2);
       g.F = kernel.F(r);
@@ -91,6 +87,13 @@ class Summer {
   }
 
  private:
+  /// Kernel values already evaluated: pair j's F[j] (and W[j]).
+  static auto given(const R* F, const R* W) {
+    return [F, W](int j, PairGeom<D, R>& g) {
+      g.F = F[j];
+      g.W = Terms::needs_W ? W[j] : R(0);
+    };
+  }
   /// The pairs' terms into a block of outputs, then into the lanes;
   /// kernel(j, g) fills g.F and g.W of pair j from g.r2. Contiguous: pair
   /// j's neighbour is index j of the view (add_block), b is not read.
