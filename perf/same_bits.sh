@@ -86,6 +86,7 @@ run reef-tank-delta-plus 1 reef-tank scheme.integrator=symplectic-euler settle.t
 run reef-tank-delta-plus-2threads 2 reef-tank scheme.integrator=symplectic-euler settle.time=0.01 time.end=0.03
 run reef-tank-improved 2 reef-tank scheme.name=improved particles.h_over_dp=1.5 settle.time=0.01 time.end=0.03
 run reef-tank-leap-frog 2 reef-tank scheme.integrator=leap-frog settle.time=0.01 time.end=0.03
+run reef-tank-single 2 reef-tank scheme.pair_precision=single settle.time=0.01 time.end=0.03
 run reef-tank-anti-clustering 1 reef-tank scheme.integrator=symplectic-euler scheme.shifting=delta-plus \
   settle.time=0.01 time.end=0.03
 run reef-tank-leap-frog-anti-clustering 1 reef-tank scheme.integrator=leap-frog scheme.shifting=delta-plus \

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "core/geometry/walls.hpp"
 #include "core/particles/cell_list.hpp"
@@ -132,6 +133,60 @@ TEST(Walls, MovedLineActsWhereItWasMoved) {
   EXPECT_GT(moving.contact_all(Vec2(0.01 + 0.5 * d, 0.5)).acc.x(), 0.0);  // water on the right of a downward line
   EXPECT_EQ(moving.find("paddle"), 0);
   EXPECT_EQ(moving.find("no-such-line"), -1);
+}
+
+TEST(Walls, MovingLineSkippedOnlyBeyondItsReach) {
+  // A moving line is tested for every particle, skipped where its bounding
+  // box grown by the reach of each check shows none can act: its contact,
+  // mirrors and keep_off must be bit for bit those of the same line built
+  // where it was moved to (static, found through the per-cell lists), for
+  // points all around it, behind it (the loss check reaches 2d) and beyond
+  // the kernel's reach. The points are binary fractions, so the moved line's
+  // points equal the built one's exactly.
+  const double d = 0.005, near = 0.04;
+  const WallLayer layer{d, 1.0, 20.0};
+  const Vec2 offset(0.25, 0.0);
+  const std::vector<Vec2> pts{Vec2(0.0, 0.5), Vec2(0.0, 0.125), Vec2(0.0625, 0.0)};  // convex as seen from x > 0
+  std::vector<Vec2> there;
+  for (const auto& p : pts) there.push_back(p + offset);
+  Walls moving({{"paddle", pts}}, layer);
+  moving.make_moving(0);
+  moving.move(0, offset);
+  Walls built({{"paddle", there}}, layer);
+  CellList<2> cells;
+  cells.setup(Grid<2>::cover(Vec2(0.0, -0.2), Vec2(0.6, 0.7), near), 1);
+  moving.bind(cells, near);
+  built.bind(cells, near);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(0.1, 0.45), uy(-0.15, 0.65);
+  int pushed = 0, lost = 0, mirrored = 0, kept = 0;
+  for (int i = 0; i < 40000; ++i) {
+    const Vec2 x(ux(rng), uy(rng));
+    const std::size_t cell = cells.rank_of_point(x);
+    const auto a = moving.contact(x, cell), b = built.contact(x, cell);
+    ASSERT_EQ(a.acc, b.acc) << x.transpose();
+    ASSERT_EQ(a.energy, b.energy);
+    ASSERT_EQ(a.lost, b.lost);
+    const auto ma = moving.mirrors(x, cell), mb = built.mirrors(x, cell);
+    ASSERT_EQ(ma.count, mb.count) << x.transpose();
+    for (int k = 0; k < ma.count; ++k) {
+      ASSERT_EQ(ma.m[k].p0, mb.m[k].p0);
+      ASSERT_EQ(ma.m[k].n, mb.m[k].n);
+    }
+    const Vec2 dr(-1e-6, -2e-6);
+    const Vec2 ka = moving.keep_off(x, cell, dr), kb = built.keep_off(x, cell, dr);
+    ASSERT_EQ(ka, kb) << x.transpose();
+    pushed += b.acc.norm() > 0.0 ? 1 : 0;
+    lost += b.lost ? 1 : 0;
+    mirrored += mb.count > 0 ? 1 : 0;
+    kept += kb != dr ? 1 : 0;
+  }
+  // The sample reaches every check's band (40,000 points over 0.35 x 0.8 m:
+  // about 140 a square centimetre).
+  EXPECT_GT(pushed, 100);
+  EXPECT_GT(lost, 100);
+  EXPECT_GT(mirrored, 1000);
+  EXPECT_GT(kept, 1000);
 }
 
 // keep_off: within `near` of a wall a shift loses its part into the wall and

@@ -31,6 +31,7 @@ Walls::Walls(std::vector<Polyline> lines, WallLayer layer) : lines_(std::move(li
     segments_.insert(segments_.end(), segs.begin(), segs.end());
     range.seg_end = segments_.size();
     range.vtx_end = convex_.size();
+    update_box(range);
     ranges_.push_back(range);
   }
   segments0_ = segments_;
@@ -52,6 +53,20 @@ void Walls::move(std::size_t index, const Vec2& offset) {
   LineRange& r = ranges_.at(index);
   for (std::size_t i = r.seg_begin; i < r.seg_end; ++i) segments_[i].a = segments0_[i].a + offset;
   for (std::size_t i = r.vtx_begin; i < r.vtx_end; ++i) convex_[i].p = convex0_[i].p + offset;
+  update_box(r);
+}
+
+void Walls::update_box(LineRange& r) {
+  // A line's convex vertices are its segments' ends: the segments' box is
+  // the line's.
+  r.lo = Vec2::Constant(std::numeric_limits<double>::infinity());
+  r.hi = -r.lo;
+  for (std::size_t i = r.seg_begin; i < r.seg_end; ++i) {
+    const Segment& s = segments_[i];
+    const Vec2 b = s.a + s.len * s.t;
+    r.lo = r.lo.cwiseMin(s.a).cwiseMin(b);
+    r.hi = r.hi.cwiseMax(s.a).cwiseMax(b);
+  }
 }
 
 void Walls::add_vertex(const Vertex& v, const Vec2& x, Contact& c) const {
@@ -102,7 +117,8 @@ Walls::Contact Walls::contact(const Vec2& x, std::size_t cell) const {
 void Walls::add_moving(const Vec2& x, Contact& c) const {
   const double d = layer_.d, k = layer_.stiffness();
   for (const auto& r : ranges_) {
-    if (!r.moving) continue;
+    // The force reaches d into the water and the loss check 2d behind.
+    if (!r.moving || !r.within(x, 2.0 * d)) continue;
     for (std::size_t i = r.seg_begin; i < r.seg_end; ++i) segment_contact(segments_[i], x, d, k, c);
     for (std::size_t i = r.vtx_begin; i < r.vtx_end; ++i) add_vertex(convex_[i], x, c);
   }
@@ -203,7 +219,7 @@ Walls::Mirrors Walls::mirrors(const Vec2& x, std::size_t cell) const {
     consider(segments_[near_seg_list_[i]], Vec2::Zero());
   if (any_moving_)
     for (const auto& r : ranges_) {
-      if (!r.moving) continue;
+      if (!r.moving || !r.within(x, std::max(near_, layer_.d))) continue;
       for (std::size_t i = r.seg_begin; i < r.seg_end; ++i) consider(segments_[i], r.velocity);
     }
   if (n == 0) return out;
@@ -230,7 +246,7 @@ Vec2 Walls::keep_off(const Vec2& x, std::size_t cell, Vec2 dr) const {
     keep_off_vertex(convex_[near_vtx_list_[i]], x, near_, dr);
   if (any_moving_)
     for (const auto& r : ranges_) {
-      if (!r.moving) continue;
+      if (!r.moving || !r.within(x, near_)) continue;
       for (std::size_t i = r.seg_begin; i < r.seg_end; ++i) keep_off_segment(segments_[i], x, near_, dr);
       for (std::size_t i = r.vtx_begin; i < r.vtx_end; ++i) keep_off_vertex(convex_[i], x, near_, dr);
     }

@@ -119,7 +119,19 @@ class Walls {
     std::size_t seg_begin, seg_end, vtx_begin, vtx_end;
     bool moving = false;
     Vec2 velocity = Vec2::Zero();
+    // The line's bounding box where it stands now (move()): a moving line
+    // is tested for every particle, and most of them lie beyond its reach.
+    Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();
+    /// Whether a feature of the line can lie within `reach` of x; false
+    /// only where none can (the box grown by a little more than reach, so
+    /// that a distance rounded below reach is not skipped).
+    bool within(const Vec2& x, double reach) const {
+      const double r = 1.01 * reach;
+      return x.x() >= lo.x() - r && x.x() <= hi.x() + r && x.y() >= lo.y() - r && x.y() <= hi.y() + r;
+    }
   };
+  /// Set r.lo, r.hi from its segments' present positions.
+  void update_box(LineRange& r);
   void add_moving(const Vec2& x, Contact& c) const;
   void add_vertex(const Vertex& v, const Vec2& x, Contact& c) const;
 
