@@ -158,8 +158,11 @@ def reef_ratios(run):
 
 
 def convergence(rows):
-    """reef-a4: each row's largest |ratio / finest run's ratio - 1| (%)."""
-    finest = min(rows, key=lambda r: float(r["dp"]))
+    """reef-a4: each row's largest |ratio / finest run's ratio - 1| (%). The
+    reference is the finest run in double precision (a single-precision run
+    at the same dp is one of the runs compared against it)."""
+    double = [r for r in rows if "pair_precision=single" not in r.get("sets", "")]
+    finest = min(double or rows, key=lambda r: float(r["dp"]))
     for r in rows:
         errs = [abs(float(r["ratio_" + n]) / float(finest["ratio_" + n]) - 1.0) for n in A4_GAUGES]
         r["error"] = 100.0 * max(errs) if r is not finest else math.nan
@@ -380,6 +383,11 @@ PROBLEMS = {
             "ladder": [(f"{s} dp={dp}", [f"scheme.name={s}", f"particles.dp={dp}"])
                        for dp in (0.01, 0.00707) for s in ("delta-plus", "improved")]
             + [("delta-plus dp=0.005", ["scheme.name=delta-plus", "particles.dp=0.005"])],
+            # Single-precision pair terms against the ladder's double rows of
+            # the same resolutions (the preview, then dp = 5 mm: about 2.2
+            # hours on one core).
+            "single": [(f"delta-plus dp={dp} single", ["scheme.name=delta-plus", f"particles.dp={dp}",
+                                                        "scheme.pair_precision=single"]) for dp in (0.01, 0.005)],
         },
         "post": convergence,
     },
