@@ -104,8 +104,11 @@ class Summer {
     const int ia = static_cast<int>(a);
     // Float blocks run to whole groups of kGroup pairs, one vector each, so
     // the vector loop leaves no scalar remainder: the caller's b, F and W
-    // hold the pairs past n as the particle with itself and F = W = 0
-    // (shares of zero, replaced by zeros below besides).
+    // hold the pairs past n as the particle with itself and F = W = 0, whose
+    // shares are zeros (every term is a product with F or W of finite
+    // factors: r_ab = 0, the particle's own finite columns), so the sums
+    // take them as they are. Their sign does not matter: the partial sums
+    // start at +0, and x + (-0) is x.
     const int groups = (n + kGroup - 1) / kGroup;
     const int m = kGroup == 1 ? n : groups * kGroup;
     for (int j = 0; j < m; ++j) {
@@ -146,8 +149,6 @@ class Summer {
     } else {
       // Each output summed over the block in kGroup float partials, which
       // then go into the double lanes.
-      for (int c = 0; c < kOutputs; ++c)
-        for (int j = n; j < groups * kGroup; ++j) out[c][j] = 0;
       for (int c = 0; c < kOutputs; ++c) {
         R part[kGroup] = {};
         for (int q = 0; q < groups; ++q)
