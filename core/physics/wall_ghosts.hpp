@@ -162,7 +162,9 @@ class ImageSummer {
 /// The sums of `terms` over the wall images of particle a's neighbours,
 /// found by scanning the cells around a. With `record`, the images found
 /// are also written there, in summation order, for ghost_sums_replay.
-template <class Kernel, class Terms>
+/// Screened: candidates tested against a's own image first (below);
+/// unscreened, the reference: every candidate imaged and tested.
+template <bool Screened = true, class Kernel, class Terms>
 Accumulator<2> ghost_sums(const CellList<2>& cells, const FieldView<2>& f, const Kernel& kernel, const Terms& terms,
                           std::size_t a, const Walls::Mirrors& mir, const GhostFluid& fl,
                           detail::ImageRecord* record = nullptr) {
@@ -172,10 +174,22 @@ Accumulator<2> ghost_sums(const CellList<2>& cells, const FieldView<2>& f, const
   const auto stencil = cells.stencil(cells.cell_of(a));
   // Images through wall 0, through wall 1, and through both (a corner).
   const int images = mir.count == 2 ? 3 : 1;
+  // A mirror is an isometry, so b's image lies within a's support exactly
+  // when b lies within the support of a's own image through the same walls
+  // in the reverse order: one distance to one point a candidate, ahead of
+  // add()'s exact test, which decides. The support is taken a millionth
+  // wider here (rounding moves the two distances by about 1e-13 of the
+  // support), so this test never drops an image add() takes.
+  const double reach2 = kernel.support() * kernel.support() * (1.0 + 1e-6);
   for (int im = 0; im < images; ++im) {
     const bool through0 = im != 1, through1 = im != 0;
+    Vec2 q = xa;
+    if (through1) q = mir.m[1].image(q);
+    if (through0) q = mir.m[0].image(q);
     auto visit = [&](std::uint32_t b0, std::uint32_t b1) {
       for (std::uint32_t b = b0; b < b1; ++b) {
+        const double qx = q.x() - f.x[0][b], qy = q.y() - f.x[1][b];
+        if (Screened && qx * qx + qy * qy >= reach2) continue;
         const Vec2 xb(f.x[0][b], f.x[1][b]);
         if (through0 && mir.m[0].side(xb) < 0.0) continue;
         if (through1 && mir.m[1].side(xb) < 0.0) continue;
