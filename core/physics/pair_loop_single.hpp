@@ -78,8 +78,13 @@ struct StagedCandidates {
       for (const auto& [b0, b1] :
            {std::pair{cells.begin(c), cells.end(c)}, std::pair{cells.halo_begin(c), cells.halo_end(c)}}) {
         const int len = static_cast<int>(b1 - b0);
-        for (int d = 0; d < D; ++d)
-          for (int i = 0; i < len; ++i) x[d][n + i] = static_cast<float>(f.x[d][b0 + i] - corner[d]);
+        // Through a pointer to the range's first particle: indexed as
+        // f.x[d][b0 + i], whose 32-bit sum may wrap, the loads were not
+        // contiguous to the compiler, which then loaded one at a time.
+        for (int d = 0; d < D; ++d) {
+          const double* xd = f.x[d] + b0;
+          for (int i = 0; i < len; ++i) x[d][n + i] = static_cast<float>(xd[i] - corner[d]);
+        }
         int i = 0;
 #ifdef REEFSPH_SIMD_CANDIDATES
         if (!scalar) i = records_simd<Inputs>(f, b0, len);
