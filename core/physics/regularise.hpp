@@ -44,6 +44,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include "core/geometry/vec.hpp"
 #include "core/physics/pair_terms.hpp"
@@ -60,7 +61,20 @@ struct Renormalised {
 };
 
 /// Smallest eigenvalue and inverse of the symmetric M = [[xx, xy], [xy, yy]].
-Renormalised renormalise(const double M[3]);
+inline Renormalised renormalise(const double M[3]) {
+  Renormalised r;
+  const double a = M[0], b = M[1], c = M[2];
+  const double half_diff = 0.5 * (a - c);
+  r.lambda = 0.5 * (a + c) - std::sqrt(half_diff * half_diff + b * b);
+  r.invertible = r.lambda >= Renormalised::kMinLambda;
+  if (r.invertible) {
+    const double inv_det = 1.0 / (a * c - b * b);
+    r.L[0] = c * inv_det;
+    r.L[1] = -b * inv_det;
+    r.L[2] = a * inv_det;
+  }
+  return r;
+}
 
 /// How a particle shifts (scheme.shifting and its keys).
 struct ShiftRule {
@@ -72,7 +86,21 @@ struct ShiftRule {
 };
 
 /// The shift of one particle for a step of speed_dt = U dt (m), from its sums.
-Vec2 particle_shift(const ShiftRule& rule, const Accumulator<2>& sums, const Renormalised& r, double speed_dt);
+inline Vec2 particle_shift(const ShiftRule& rule, const Accumulator<2>& s, const Renormalised& r, double speed_dt) {
+  const double k = -rule.coefficient * rule.h * speed_dt;
+  Vec2 dr(k * (s.gc[0] + rule.tensile * s.gt[0]), k * (s.gc[1] + rule.tensile * s.gt[1]));
+  if (r.lambda < rule.surface_lambda) {
+    const Vec2 n = -r.apply(s.gc);
+    const double len = n.norm();
+    if (len > 0.0) {
+      const Vec2 u = n / len;
+      dr -= dr.dot(u) * u;
+    }
+  }
+  const double len = dr.norm();
+  if (len > rule.max_shift) dr *= rule.max_shift / len;
+  return dr;
+}
 
 /// The blended corrected-gradient matrix L~ (xx, xy, yy) from a particle's
 /// renormalisation sums and its Shepard sums (sums.den = Gamma); the identity
@@ -82,6 +110,9 @@ std::array<double, 3> corrected_matrix(const Accumulator<2>& sums);
 /// The renormalised density gradient G_a = L_a sum V_b (rho_b - rho_a) grad W_ab,
 /// or zero where M cannot be inverted (isolated particles: the diffusion then
 /// falls back to Molteni & Colagrossi's form for them).
-Vec2 density_gradient(const Accumulator<2>& sums, const Renormalised& r);
+inline Vec2 density_gradient(const Accumulator<2>& s, const Renormalised& r) {
+  if (!r.invertible) return Vec2::Zero();
+  return r.apply(s.gr);
+}
 
 }  // namespace reefsph
