@@ -138,7 +138,8 @@ TEST(Walls, MovedLineActsWhereItWasMoved) {
 TEST(Walls, MovingLineSkippedOnlyBeyondItsReach) {
   // A moving line is tested for every particle, skipped where its bounding
   // box grown by the reach of each check shows none can act: its contact,
-  // mirrors and keep_off must be bit for bit those of the same line built
+  // mirrors (and mirrored(), which tells whether there are any without
+  // building them) and keep_off must be bit for bit those of the same line built
   // where it was moved to (static, found through the per-cell lists), for
   // points all around it, behind it (the loss check reaches 2d) and beyond
   // the kernel's reach. The points are binary fractions, so the moved line's
@@ -169,6 +170,8 @@ TEST(Walls, MovingLineSkippedOnlyBeyondItsReach) {
     ASSERT_EQ(a.lost, b.lost);
     const auto ma = moving.mirrors(x, cell), mb = built.mirrors(x, cell);
     ASSERT_EQ(ma.count, mb.count) << x.transpose();
+    ASSERT_EQ(moving.mirrored(x, cell), ma.count > 0) << x.transpose();
+    ASSERT_EQ(built.mirrored(x, cell), mb.count > 0) << x.transpose();
     for (int k = 0; k < ma.count; ++k) {
       ASSERT_EQ(ma.m[k].p0, mb.m[k].p0);
       ASSERT_EQ(ma.m[k].n, mb.m[k].n);

@@ -197,6 +197,36 @@ void keep_off_vertex(const Vtx& v, const Vec2& x, double near, Vec2& dr) {
 
 void Walls::set_velocity(std::size_t index, const Vec2& v) { ranges_.at(index).velocity = v; }
 
+template <class Take>
+void Walls::mirror_candidates(const Vec2& x, std::size_t cell, Take&& take) const {
+  auto consider = [&](const Segment& s, const Vec2& v) {
+    const Vec2 rel = x - s.a;
+    const double along = rel.dot(s.t);
+    if (along < 0.0 || along > s.len) return true;
+    const double delta = rel.dot(s.n);
+    if (delta < -layer_.d || delta >= near_) return true;
+    return take(s, v, delta);
+  };
+  for (auto i = near_seg_start_[cell]; i < near_seg_start_[cell + 1]; ++i)
+    if (!consider(segments_[near_seg_list_[i]], Vec2::Zero())) return;
+  if (any_moving_)
+    for (const auto& r : ranges_) {
+      if (!r.moving || !r.within(x, std::max(near_, layer_.d))) continue;
+      for (std::size_t i = r.seg_begin; i < r.seg_end; ++i)
+        if (!consider(segments_[i], r.velocity)) return;
+    }
+}
+
+bool Walls::mirrored(const Vec2& x, std::size_t cell) const {
+  if (near_ <= 0.0) return false;
+  bool found = false;
+  mirror_candidates(x, cell, [&](const Segment&, const Vec2&, double) {
+    found = true;
+    return false;  // one is enough
+  });
+  return found;
+}
+
 Walls::Mirrors Walls::mirrors(const Vec2& x, std::size_t cell) const {
   Mirrors out;
   if (near_ <= 0.0) return out;
@@ -206,22 +236,12 @@ Walls::Mirrors Walls::mirrors(const Vec2& x, std::size_t cell) const {
   Mirror cand[kMax];
   double dist[kMax];
   int n = 0;
-  auto consider = [&](const Segment& s, const Vec2& v) {
-    const Vec2 rel = x - s.a;
-    const double along = rel.dot(s.t);
-    if (along < 0.0 || along > s.len || n == kMax) return;
-    const double delta = rel.dot(s.n);
-    if (delta < -layer_.d || delta >= near_) return;
+  mirror_candidates(x, cell, [&](const Segment& s, const Vec2& v, double delta) {
+    if (n == kMax) return false;
     cand[n] = Mirror{s.a, s.n, v};
     dist[n++] = std::max(delta, 0.0);
-  };
-  for (auto i = near_seg_start_[cell]; i < near_seg_start_[cell + 1]; ++i)
-    consider(segments_[near_seg_list_[i]], Vec2::Zero());
-  if (any_moving_)
-    for (const auto& r : ranges_) {
-      if (!r.moving || !r.within(x, std::max(near_, layer_.d))) continue;
-      for (std::size_t i = r.seg_begin; i < r.seg_end; ++i) consider(segments_[i], r.velocity);
-    }
+    return true;
+  });
   if (n == 0) return out;
   int first = 0;
   for (int i = 1; i < n; ++i)

@@ -92,6 +92,8 @@ class Walls {
     int count = 0;
   };
   Mirrors mirrors(const Vec2& x, std::size_t cell) const;
+  /// Whether mirrors(x, cell) finds any (its count > 0), without building them.
+  bool mirrored(const Vec2& x, std::size_t cell) const;
   /// Velocity of a moving line (the paddle's) for its mirror images; zero
   /// until set.
   void set_velocity(std::size_t index, const Vec2& v);
@@ -133,6 +135,10 @@ class Walls {
   /// Set r.lo, r.hi from its segments' present positions.
   void update_box(LineRange& r);
   void add_moving(const Vec2& x, Contact& c) const;
+  /// take(segment, velocity, distance) for each segment whose mirror can
+  /// fill the kernel at x, in mirrors()' order, until take returns false.
+  template <class Take>
+  void mirror_candidates(const Vec2& x, std::size_t cell, Take&& take) const;
   void add_vertex(const Vertex& v, const Vec2& x, Contact& c) const;
 
   std::vector<Polyline> lines_;

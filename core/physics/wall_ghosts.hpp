@@ -243,8 +243,7 @@ class WallImages {
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
     for (long i = 0; i < n; ++i) {
       const Vec2 x(f.x[0][i], f.x[1][i]);
-      slot_[static_cast<std::size_t>(i)] =
-          walls.mirrors(x, cells.cell_of(static_cast<std::size_t>(i))).count > 0 ? 1 : 0;
+      slot_[static_cast<std::size_t>(i)] = walls.mirrored(x, cells.cell_of(static_cast<std::size_t>(i))) ? 1 : 0;
     }
     int used = 0;
     for (auto& s : slot_) s = s ? used++ : -1;
