@@ -1,8 +1,8 @@
 #!/bin/sh
 # Do two builds give bitwise the same results? Short runs of every scheme
 # (the dam break, the reef tank with its wall images, wave maker and gauges,
-# the standing wave with the gradient correction; delta-plus on the leap-frog
-# and with delta-plus's shift), one and two threads, each integrator named
+# the standing wave with the gradient correction; delta-plus on the leap-frog,
+# in single precision and with delta-plus's shift), one and two threads, each integrator named
 # (delta-plus's default moved from symplectic Euler to the leap-frog on
 # 2026-12-22: binaries on either side of that compare), with each binary;
 # every row of the CSV files and every dataset of the HDF5 files (snapshots

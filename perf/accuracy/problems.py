@@ -384,8 +384,8 @@ PROBLEMS = {
                        for dp in (0.01, 0.00707) for s in ("delta-plus", "improved")]
             + [("delta-plus dp=0.005", ["scheme.name=delta-plus", "particles.dp=0.005"])],
             # Single-precision pair terms against the ladder's double rows of
-            # the same resolutions (the preview, then dp = 5 mm: about 2.2
-            # hours on one core).
+            # the same resolutions (the preview, then dp = 5 mm: about 1.5
+            # hours on one free core).
             "single": [(f"delta-plus dp={dp} single", ["scheme.name=delta-plus", f"particles.dp={dp}",
                                                         "scheme.pair_precision=single"]) for dp in (0.01, 0.005)],
         },
