@@ -8,6 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <memory>
 #include <optional>
 
@@ -48,6 +51,16 @@ int make_tank_figures(const std::filesystem::path& out, const std::string& case_
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // Blocks of a megabyte or more (the particle columns, the cells, the
+  // wall images) straight from the system and back to it when freed. By
+  // default glibc raises this threshold to the size of each large block
+  // freed, so the set-up's reallocated columns came from its heap and
+  // stayed resident: 35 MB above the run's steady state at 1.15 M
+  // particles (perf/speed.md). A run allocates nothing this large inside a
+  // step, so the system calls fall in the set-up.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+#endif
   // Under mpirun (or another MPI launcher) MPI starts here; otherwise not at all.
   std::unique_ptr<MpiSession> mpi;
   try {

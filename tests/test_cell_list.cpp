@@ -95,6 +95,33 @@ TEST(CellList, NeighbourSetsEqualBruteForce) {
   }
 }
 
+// The stencil is worked out at each call: the 3x3 cells around a cell, x
+// fastest, -1 where a neighbour falls outside the grid. That order is the
+// pair loops' summation order, so it is checked entry by entry on a grid
+// that is not square (n = 5 x 3, every cell an edge or a corner but one).
+TEST(CellList, StencilListsTheNeighbourCellsXFastest) {
+  CellList<2> cl;
+  cl.setup(Grid<2>::cover(Vec2(0.0, 0.0), Vec2(0.5, 0.3), 0.1), 16);
+  ASSERT_EQ(cl.cells(), 15u);
+  std::set<std::size_t> seen;
+  for (int cy = 0; cy < 3; ++cy)
+    for (int cx = 0; cx < 5; ++cx) {
+      const std::size_t r = cl.rank_of({cx, cy});
+      seen.insert(r);
+      EXPECT_EQ(cl.cell_coords(r), (std::array<int, 2>{cx, cy}));
+      const auto st = cl.stencil(r);
+      int k = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx, ++k) {
+          const int nx = cx + dx, ny = cy + dy;
+          const bool inside = nx >= 0 && nx < 5 && ny >= 0 && ny < 3;
+          const std::int32_t want = inside ? static_cast<std::int32_t>(cl.rank_of({nx, ny})) : -1;
+          EXPECT_EQ(st[static_cast<std::size_t>(k)], want) << "cell (" << cx << ", " << cy << "), entry " << k;
+        }
+    }
+  EXPECT_EQ(seen.size(), 15u);
+}
+
 TEST(CellList, SortKeepsFieldsTogetherAndOrdersByCellThenId) {
   const double cell = 0.1;
   ParticleSet<2> ps = cloud(3000, 0.0, 2.0, cell, 42);

@@ -81,7 +81,8 @@ double top_above(const std::vector<Vec2>& poly, const Vec2& x, double fallback) 
 
 }  // namespace
 
-ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<std::string>* warnings) {
+ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<std::string>* warnings,
+                          const ColumnUse& use) {
   const double dp = scene.particles.dp;
   const double min_dist = scene.particles.min_wall_distance_over_dp * dp * (1.0 - 1e-9);
   const auto& fl = scene.fluid;
@@ -121,6 +122,7 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
                                                                    : top_above(w.polygon, pos[i], w.surface));
   }
   ParticleSet<2> ps;
+  ps.use_columns(use);
   ps.resize(pos.size());
   ps.set_owned(pos.size());
   for (std::size_t i = 0; i < pos.size(); ++i) {
@@ -129,7 +131,7 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
     const double p = fl.rho0 * fl.g * std::max(0.0, surface[i] - pos[i].y());
     ps.p()[i] = p;
     ps.rho()[i] = fl.rho0 + p / (fl.c0 * fl.c0);
-    ps.rho_half()[i] = ps.rho()[i];
+    if (use.half_step) ps.rho_half()[i] = ps.rho()[i];
     ps.m()[i] = (scene.particles.mass == ParticleMass::initial_density ? ps.rho()[i] : fl.rho0) * dp * dp;
     ps.id()[i] = i;
   }

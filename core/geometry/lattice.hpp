@@ -19,7 +19,10 @@ namespace reefsph {
 /// Lattice nodes sit at (i + 1/2) dp from the lower-left corner of each
 /// region's bounding box.
 /// When a region's lattice does not reach its `surface` (the region's height
-/// is not a multiple of dp) a message is appended to `warnings`.
-ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<std::string>* warnings = nullptr);
+/// is not a multiple of dp) a message is appended to `warnings`. The set
+/// holds the columns `use` names (ParticleSet::use_columns) from the start,
+/// so that the set-up never touches columns the run then frees.
+ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<std::string>* warnings = nullptr,
+                          const ColumnUse& use = {});
 
 }  // namespace reefsph

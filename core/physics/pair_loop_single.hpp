@@ -366,9 +366,10 @@ void pair_loop_single(const CellList<D>& cells, const FieldView<D>& f, const Ker
     detail::StagedCandidates<D> staged;
     if (!staged.template gather<inputs>(cells, f, r)) {
       detail::NoObserver none;
+      const auto stencil = cells.stencil(r);
       for (auto a = b0; a < e0; ++a) {
         detail::Gatherer<D, Kernel, Terms, detail::NoObserver> g(f, kernel, terms, none, s2, a);
-        g.stencil_ranges(cells, cells.stencil(r));
+        g.stencil_ranges(cells, stencil);
         g.flush();
         store(static_cast<std::size_t>(a), g.sum.total());
       }

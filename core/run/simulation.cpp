@@ -24,16 +24,16 @@ Walls make_walls(const Scene& s) {
 Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, SimState* restored)
     : scene_(scene), domain_(domain), threading_(threading), walls_(make_walls(scene)), scheme_(make_scheme(scene)) {
   dt_ = scene_.dt();
-  if (restored)
-    state_ = std::move(*restored);
-  else
-    state_.particles = fill_water(scene_, walls_, &warnings_);
   ColumnUse use;
   use.half_step = scheme_->carries_half_step();
   use.lagged_gradient = scene_.scheme.lags_gradient();
   use.scratch = scene_.scheme.shepard_interval > 0;
   use.regularisation = scene_.scheme.regularises();
   use.correction = scene_.scheme.gradient_correction != GradientCorrection::none;
+  if (restored)
+    state_ = std::move(*restored);
+  else
+    state_.particles = fill_water(scene_, walls_, &warnings_, use);
   // A checkpoint holds the carried columns its scheme used; the scene a run
   // resumes is the one that wrote it (load_resume_point checks), so a
   // carried column the scheme needs is there.
@@ -299,12 +299,22 @@ std::size_t Simulation::global_particles() {
   return static_cast<std::size_t>(domain_.sum(static_cast<long>(state_.particles.owned())));
 }
 
+namespace {
+// The columns, the id, and the cell sort's cell and permutation; a cell's
+// four indices (Morton ranks both ways, its owned and halo starts).
+std::size_t slot_bytes(const ParticleSet<2>& ps) {
+  return static_cast<std::size_t>(ps.columns_in_use()) * sizeof(double) + sizeof(std::uint64_t) +
+         2 * sizeof(std::uint32_t);
+}
+constexpr std::size_t kCellBytes = 4 * sizeof(std::uint32_t);
+}  // namespace
+
 std::size_t Simulation::memory_bytes() const {
-  // The columns, the id, and the cell sort's cell and permutation.
-  const std::size_t per_particle = static_cast<std::size_t>(state_.particles.columns_in_use()) * sizeof(double) +
-                                   sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t);
-  const std::size_t per_cell = CellList<2>::kStencil * sizeof(std::int32_t) + 4 * sizeof(std::uint32_t);
-  return state_.particles.capacity() * per_particle + cells_.cells() * per_cell;
+  return state_.particles.capacity() * slot_bytes(state_.particles) + cells_.cells() * kCellBytes;
+}
+
+std::size_t Simulation::resident_bytes() const {
+  return state_.particles.size() * slot_bytes(state_.particles) + cells_.cells() * kCellBytes;
 }
 
 }  // namespace reefsph

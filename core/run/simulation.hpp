@@ -122,6 +122,10 @@ class Simulation {
   Vec2 box_max() const { return box_hi_; }
   /// Bytes of particle and cell storage (estimate).
   std::size_t memory_bytes() const;
+  /// The part of memory_bytes() a process touches: its particles' slots and
+  /// the cells; the room reserved for imbalance and halo is not resident
+  /// until particles fill it.
+  std::size_t resident_bytes() const;
   /// Things the user should know about the set-up (not errors).
   const std::vector<std::string>& warnings() const { return warnings_; }
 
