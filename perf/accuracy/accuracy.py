@@ -64,6 +64,10 @@ def row_of(problem, label, run, sets):
     settle = float(p.get("settle", {}).get("time", 0.0)) if "settle" in meta else 0.0
     simulated = float(t["simulated_time"]) + settle
     error, extra = problems.PROBLEMS[problem]["error"](run)
+    # The pair precision as the run resolved it (delta-plus's default is
+    # single since 2026-12-25; before, every run without the key set was
+    # double): problems that compare the two read it from here.
+    extra["pair_precision"] = p["scheme"].get("pair_precision", "double")
     cores = ranks * threads
     row = {
         "problem": problem,

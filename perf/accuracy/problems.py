@@ -157,11 +157,24 @@ def reef_ratios(run):
     return math.nan, ratios
 
 
+def pair_precision(row):
+    """A row's pair precision: as its run resolved it (the extra column), or,
+    for rows recorded before that was kept, as its settings asked (double
+    was then the default)."""
+    try:
+        kept = json.loads(row.get("extra") or "{}").get("pair_precision")
+    except ValueError:
+        kept = None
+    if kept:
+        return kept
+    return "single" if "pair_precision=single" in row.get("sets", "") else "double"
+
+
 def convergence(rows):
     """reef-a4: each row's largest |ratio / finest run's ratio - 1| (%). The
     reference is the finest run in double precision (a single-precision run
     at the same dp is one of the runs compared against it)."""
-    double = [r for r in rows if "pair_precision=single" not in r.get("sets", "")]
+    double = [r for r in rows if pair_precision(r) == "double"]
     finest = min(double or rows, key=lambda r: float(r["dp"]))
     for r in rows:
         errs = [abs(float(r["ratio_" + n]) / float(finest["ratio_" + n]) - 1.0) for n in A4_GAUGES]
