@@ -12,6 +12,7 @@
 #include <numbers>
 #include <ostream>
 #include <sstream>
+#include <string_view>
 
 #include "apps/run_driver.hpp"
 #include "apps/scene_report.hpp"
@@ -155,6 +156,8 @@ std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_ov
        "long flume, 10 wavelengths, c0 = 12 m/s (perf/accuracy/README.md)"},
       {"delta-plus+leap-frog", 2.0, 5.1, 0.0146, true,
        "long flume, 10 wavelengths, c0 = 8 m/s (perf/accuracy/README.md)"},
+      {"delta-plus+leap-frog+single", 2.0, 5.1, 0.0147, true,
+       "long flume, 10 wavelengths, c0 = 8 m/s (perf/accuracy/README.md)"},
       {"delta-plus", 2.5, 5.1, 0.0054, true, "long flume, 10 wavelengths, c0 = 12 m/s (perf/still-water.md)"},
       {"delta-plus", 2.0, 5.1, 0.0154, true, "long flume, 10 wavelengths, c0 = 8 m/s (perf/still-water.md)"},
       {"delta-plus", 2.0, 8.0, 0.041, false, "CI flume, 1 wavelength (perf/waves.md)"},
@@ -198,7 +201,14 @@ std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_ov
     if (of(e, true) && e.H_over_dp < wave_height_over_dp && (!bound || e.H_over_dp > bound->wave_height_over_dp))
       bound = MeasuredLoss{e.loss, e.H_over_dp, e.source, true};
   if (bound) return bound;
-  return nearest(false);
+  if (auto m = nearest(false)) return m;
+  // Single-precision pair terms carried the long flume's wave as double did
+  // (1.47% against 1.46% per wavelength): where single has no row of its
+  // own, the same scheme's double rows stand for it.
+  constexpr std::string_view single = "+single";
+  if (scheme.ends_with(single))
+    return measured_loss(scheme.substr(0, scheme.size() - single.size()), h_over_dp, wave_height_over_dp);
+  return std::nullopt;
 }
 
 Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::json>& calibration) {

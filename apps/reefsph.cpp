@@ -240,7 +240,8 @@ int main(int argc, char** argv) {
     }
     Config cfg = open_scene(scene, all_sets);
     Scene sc = read_scene(cfg);
-    if (resume_point) match_resume_point(sc, *resume_point, resume_dir);
+    if (resume_point)
+      match_resume_point(sc, *resume_point, resume_dir, cfg.root().table("scheme").has("pair_precision"));
     if (app.got_subcommand("check")) {
       SerialDomain domain;
       Simulation sim(sc, domain, Threading::serial);

@@ -66,8 +66,19 @@ ResumePoint load_resume_point(const std::filesystem::path& dir) {
   return rp;
 }
 
-void match_resume_point(Scene& sc, const ResumePoint& rp, const std::filesystem::path& dir) {
+void match_resume_point(Scene& sc, const ResumePoint& rp, const std::filesystem::path& dir, bool precision_given) {
   const auto& m = rp.meta;
+  // Delta-plus's pair precision became single by default on 2026-12-25: a
+  // run that left the key to its default continues as its checkpoint ran,
+  // in double when the checkpoint says so or is older than the key.
+  if (!precision_given) {
+    std::string then = "double";
+    const auto& par = m.at("parameters");
+    if (par.contains("scheme") && par.at("scheme").contains("pair_precision"))
+      then = par.at("scheme").at("pair_precision").get<std::string>();
+    for (const auto& c : Choices<PairPrecision>::list)
+      if (then == c.name) sc.scheme.pair_precision = c.value;
+  }
   const double end0 = m.at("time_end").get<double>();
   const auto& iv = m.at("intervals");
   // An interval left to its default follows time.end; a longer run keeps

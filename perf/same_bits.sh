@@ -85,12 +85,16 @@ run dam-break-delta-plus 2 dam-break scheme.name=delta-plus scheme.integrator=sy
 run reef-tank-delta-plus 1 reef-tank scheme.integrator=symplectic-euler settle.time=0.01 time.end=0.03
 run reef-tank-delta-plus-2threads 2 reef-tank scheme.integrator=symplectic-euler settle.time=0.01 time.end=0.03
 run reef-tank-improved 2 reef-tank scheme.name=improved particles.h_over_dp=1.5 settle.time=0.01 time.end=0.03
-run reef-tank-leap-frog 2 reef-tank scheme.integrator=leap-frog settle.time=0.01 time.end=0.03
+# The leap-frog's runs name their pair precision: delta-plus's default on it
+# became single on 2026-12-25, so a binary from before and one from after
+# compare the same runs.
+run reef-tank-leap-frog 2 reef-tank scheme.integrator=leap-frog scheme.pair_precision=double settle.time=0.01 \
+  time.end=0.03
 run reef-tank-single 2 reef-tank scheme.pair_precision=single settle.time=0.01 time.end=0.03
 run reef-tank-anti-clustering 1 reef-tank scheme.integrator=symplectic-euler scheme.shifting=delta-plus \
   settle.time=0.01 time.end=0.03
 run reef-tank-leap-frog-anti-clustering 1 reef-tank scheme.integrator=leap-frog scheme.shifting=delta-plus \
-  settle.time=0.01 time.end=0.03
+  scheme.pair_precision=double settle.time=0.01 time.end=0.03
 run standing-wave-corrected 2 "$scenes/standing-wave.toml" scheme.name=delta-plus scheme.gradient_correction=surface \
   scheme.gradient_correction_depth=0.05 time.end=0.05
 echo "all runs bitwise equal ($work)"

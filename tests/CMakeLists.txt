@@ -90,10 +90,11 @@ set(FLUME_SETS_delta-plus --set scheme.name=delta-plus --set particles.dp=0.0077
 set(FLUME_SETS_improved --set scheme.name=improved)
 set(FLUME_SETS_conventional --set scheme.name=conventional)
 set(FLUME_SETS_second-order ${FLUME_SETS_delta-plus} --set wave.generation=second-order)
-# "single": delta-plus's run with its pair terms in single precision
-# (scheme.pair_precision), read against the double one.
-set(FLUME_SETS_single ${FLUME_SETS_delta-plus} --set scheme.pair_precision=single)
-foreach(scheme improved conventional delta-plus second-order single)
+# Delta-plus runs its pair terms in single precision by default
+# (scheme.pair_precision); "double" is its run with them in double, which
+# the single one is read against.
+set(FLUME_SETS_double ${FLUME_SETS_delta-plus} --set scheme.pair_precision=double)
+foreach(scheme improved conventional delta-plus second-order double)
   add_test(NAME flat_flume_${scheme}
            COMMAND reefsph run "${CMAKE_CURRENT_SOURCE_DIR}/scenes/flat-flume.toml"
                    ${FLUME_SETS_${scheme}} --threads 1 --out "${FLUME_RUNS}/${scheme}" --quiet
@@ -168,12 +169,13 @@ set(MPI_SCENE_dam-break-conventional dam-break)
 set(MPI_SETS_reef-tank-symplectic-euler ${MPI_SETS_reef-tank} --set scheme.integrator=symplectic-euler
     --set wave.generation=second-order)
 set(MPI_SCENE_reef-tank-symplectic-euler reef-tank)
-# The reef tank's leap-frog pass in single precision (scheme.pair_precision):
-# its cells' staged candidates, halo ones among them, and the float blocks.
-set(MPI_SETS_reef-tank-single ${MPI_SETS_reef-tank} --set scheme.pair_precision=single)
-set(MPI_SCENE_reef-tank-single reef-tank)
+# The reef tank's leap-frog pass runs in single precision by default
+# (scheme.pair_precision: its cells' staged candidates, halo ones among
+# them, and the float blocks); the same pass in double.
+set(MPI_SETS_reef-tank-double ${MPI_SETS_reef-tank} --set scheme.pair_precision=double)
+set(MPI_SCENE_reef-tank-double reef-tank)
 foreach(scene dam-break reef-tank dam-break-delta-plus dam-break-conventional reef-tank-symplectic-euler
-        reef-tank-single)
+        reef-tank-double)
   set(builtin ${scene})
   if(DEFINED MPI_SCENE_${scene})
     set(builtin ${MPI_SCENE_${scene}})

@@ -30,6 +30,26 @@ const std::string kRun =
     "run dam-break --quiet --threads 1 --set time.end=0.002 --set output.diagnostics_interval=0.00004 "
     "--set output.snapshot_interval=0.0008 --set output.checkpoint_interval=0.0004";
 
+// Rewrite a checkpoint's /meta (its run record) through `edit`: a
+// checkpoint as an earlier binary would have written it.
+template <class Edit>
+void rewrite_meta(const fs::path& ck, Edit edit) {
+  const hid_t f = H5Fopen(ck.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const auto text = reefsph::testing::read<char>(f, "/meta", H5T_NATIVE_CHAR);
+  auto meta = nlohmann::json::parse(std::string(text.begin(), text.end()));
+  edit(meta);
+  const std::string older = meta.dump();
+  ASSERT_GE(H5Ldelete(f, "/meta", H5P_DEFAULT), 0);
+  const hsize_t n = older.size();
+  const hid_t sp = H5Screate_simple(1, &n, nullptr);
+  const hid_t ds = H5Dcreate2(f, "/meta", H5T_NATIVE_CHAR, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_CHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, older.data()), 0);
+  H5Dclose(ds);
+  H5Sclose(sp);
+  H5Fclose(f);
+}
+
 }  // namespace
 
 TEST(Checkpoint, PreviousRunIsKeptUnlessForced) {
@@ -91,32 +111,56 @@ TEST(Checkpoint, CheckpointOlderThanAKeyResumesWithTheBehaviourBeforeIt) {
   // resume that asks for the second order. The older checkpoint is made by
   // taking the key out of a new one's /meta.
   const auto dir = temp_dir("older");
-  const Result stop = run(
-      "run reef-tank --quiet --threads 1 --set settle.time=0.004 --set time.end=0.008 --set "
-      "output.snapshot_interval=0 --stop-after-steps 30 --out " +
-      dir.string());
+  const Result stop =
+      run("run reef-tank --quiet --threads 1 --set settle.time=0.004 --set time.end=0.008 --set "
+          "output.snapshot_interval=0 --stop-after-steps 30 --out " +
+          dir.string());
   ASSERT_EQ(stop.code, 4) << stop.output;
-  const auto ck = (dir / "checkpoint.h5").string();
-  const hid_t f = H5Fopen(ck.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  ASSERT_GE(f, 0);
-  const auto text = reefsph::testing::read<char>(f, "/meta", H5T_NATIVE_CHAR);
-  auto meta = nlohmann::json::parse(std::string(text.begin(), text.end()));
-  ASSERT_EQ(meta.at("parameters").at("wave").at("generation"), "first-order");
-  meta["parameters"]["wave"].erase("generation");
-  const std::string older = meta.dump();
-  ASSERT_GE(H5Ldelete(f, "/meta", H5P_DEFAULT), 0);
-  const hsize_t n = older.size();
-  const hid_t sp = H5Screate_simple(1, &n, nullptr);
-  const hid_t ds = H5Dcreate2(f, "/meta", H5T_NATIVE_CHAR, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_CHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, older.data()), 0);
-  H5Dclose(ds);
-  H5Sclose(sp);
-  H5Fclose(f);
+  rewrite_meta(dir / "checkpoint.h5", [](nlohmann::json& meta) {
+    ASSERT_EQ(meta.at("parameters").at("wave").at("generation"), "first-order");
+    meta["parameters"]["wave"].erase("generation");
+  });
   const Result second = run("resume " + dir.string() + " --quiet --set wave.generation=second-order");
   EXPECT_EQ(second.code, 2) << second.output;
   EXPECT_NE(second.output.find("wave.generation"), std::string::npos) << second.output;
   const Result r = run("resume " + dir.string() + " --quiet");
   EXPECT_EQ(r.code, 0) << r.output;
+}
+
+TEST(Checkpoint, RunOfAnEarlierDefaultResumesAsItRan) {
+  // Delta-plus's pair terms were double unless asked until single became
+  // its default (2026-12-25). A run of then, stopped with a checkpoint,
+  // resumes in double, the checkpoint's precision, to the uninterrupted
+  // double run's rows bit for bit; asking for single on the resume is
+  // refused, naming the key. Such a run is made by asking for double and
+  // taking that --set out of the checkpoint's record of the command (and,
+  // for a checkpoint older than the key, the key out of its parameters).
+  const std::string reef =
+      "run reef-tank --quiet --threads 1 --set settle.time=0.004 --set time.end=0.008 --set "
+      "output.snapshot_interval=0 --set output.diagnostics_interval=0.0004 --set scheme.pair_precision=double";
+  const auto whole = temp_dir("double-whole");
+  ASSERT_EQ(run(reef + " --out " + whole.string()).code, 0);
+  for (const bool older_than_key : {false, true}) {
+    const auto dir = temp_dir(older_than_key ? "double-before-key" : "double-then");
+    const Result stop = run(reef + " --stop-after-steps 50 --out " + dir.string());
+    ASSERT_EQ(stop.code, 4) << stop.output;
+    rewrite_meta(dir / "checkpoint.h5", [&](nlohmann::json& meta) {
+      auto& sets = meta.at("scene").at("sets");
+      const auto before = sets.size();
+      for (auto it = sets.begin(); it != sets.end();)
+        it = *it == "scheme.pair_precision=double" ? sets.erase(it) : it + 1;
+      ASSERT_EQ(sets.size(), before - 1) << meta.at("scene").dump();
+      if (older_than_key) meta["parameters"]["scheme"].erase("pair_precision");
+    });
+    const std::string diag = slurp(dir / "diagnostics.csv");
+    const Result single = run("resume " + dir.string() + " --quiet --set scheme.pair_precision=single");
+    EXPECT_EQ(single.code, 2) << single.output;
+    EXPECT_NE(single.output.find("scheme.pair_precision"), std::string::npos) << single.output;
+    EXPECT_EQ(slurp(dir / "diagnostics.csv"), diag) << "a refused resume must not touch the files";
+    const Result r = run("resume " + dir.string() + " --quiet");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(slurp(dir / "diagnostics.csv"), slurp(whole / "diagnostics.csv")) << older_than_key;
+  }
 }
 
 TEST(Checkpoint, DamagedLatestCheckpointFallsBackToThePreviousOne) {

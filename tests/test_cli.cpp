@@ -179,18 +179,23 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
     // Delta-plus with the leap-frog (its default, the reef tank's) has rates
     // of its own (calibrate measures both integrators); the improved scheme
     // with it has none here.
-    for (const std::string sets : {"", "--set scheme.integrator=leap-frog"}) {
+    for (const std::string sets : {"--set scheme.pair_precision=double",
+                                   "--set scheme.integrator=leap-frog --set scheme.pair_precision=double"}) {
       auto [t, out] = estimate(sets);
       const double ps = t["estimate"]["particle_steps"].value<double>().value();
       EXPECT_NEAR(t["estimate"]["wall_seconds"].value<double>().value(), ps * 0.25e-6, 1e-9 * ps * 0.25e-6) << sets;
     }
     auto [u, out2] = estimate("--set scheme.name=improved --set scheme.integrator=leap-frog");
     EXPECT_NE(out2.find("no rate for improved+leap-frog"), std::string::npos) << out2;
-    // Single-precision pairs have their own rates (calibrate measures them),
-    // which the conventional scheme lacks here.
-    auto [v, out3] = estimate("--set scheme.pair_precision=single");
-    const double ps = v["estimate"]["particle_steps"].value<double>().value();
-    EXPECT_NEAR(v["estimate"]["wall_seconds"].value<double>().value(), ps * 0.125e-6, 1e-9 * ps * 0.125e-6) << out3;
+    // Single-precision pairs (delta-plus's default with the leap-frog) have
+    // their own rates (calibrate measures them), which the conventional
+    // scheme lacks here.
+    for (const std::string sets : {"", "--set scheme.pair_precision=single"}) {
+      auto [v, out3] = estimate(sets);
+      const double ps = v["estimate"]["particle_steps"].value<double>().value();
+      EXPECT_NEAR(v["estimate"]["wall_seconds"].value<double>().value(), ps * 0.125e-6, 1e-9 * ps * 0.125e-6)
+          << sets << out3;
+    }
     auto [w, out4] = estimate("--set scheme.name=conventional --set scheme.pair_precision=single");
     EXPECT_NE(out4.find("no rate for conventional+single"), std::string::npos) << out4;
   }

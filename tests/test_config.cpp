@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <numbers>
 #include <sstream>
 
@@ -148,15 +149,23 @@ TEST(Config, IntegratorChoices) {
   EXPECT_NE(e.find("scheme.integrator"), std::string::npos) << e;
 }
 
-// scheme.pair_precision: double unless asked; single serves the leap-frog's
-// one pass (symplectic Euler's passes record and replay their pairs in
-// double), so with symplectic Euler it is refused, naming the key.
+// scheme.pair_precision: single by default for delta-plus with the
+// leap-frog, double for the paper's schemes and for delta-plus on
+// symplectic Euler; single serves the leap-frog's one pass (symplectic
+// Euler's passes record and replay their pairs in double), so with
+// symplectic Euler it is refused, naming the key.
 TEST(Config, SinglePrecisionPairsNeedTheLeapFrog) {
-  Config c = Config::from_string(kMinimal, "my.toml");
-  c.set("scheme.name=delta-plus");
-  EXPECT_EQ(read_scene(c).scheme.pair_precision, PairPrecision::double_);
-  c.set("scheme.pair_precision=single");
-  EXPECT_EQ(read_scene(c).scheme.pair_precision, PairPrecision::single);
+  auto precision = [](std::initializer_list<const char*> sets) {
+    Config c = Config::from_string(kMinimal, "my.toml");
+    for (const char* s : sets) c.set(s);
+    return read_scene(c).scheme.pair_precision;
+  };
+  EXPECT_EQ(precision({"scheme.name=delta-plus"}), PairPrecision::single);
+  EXPECT_EQ(precision({"scheme.name=delta-plus", "scheme.integrator=symplectic-euler"}), PairPrecision::double_);
+  EXPECT_EQ(precision({"scheme.name=delta-plus", "scheme.pair_precision=double"}), PairPrecision::double_);
+  EXPECT_EQ(precision({"scheme.name=improved"}), PairPrecision::double_);
+  EXPECT_EQ(precision({"scheme.name=conventional"}), PairPrecision::double_);
+  EXPECT_EQ(precision({"scheme.name=conventional", "scheme.pair_precision=single"}), PairPrecision::single);
   EXPECT_EQ(error_of(kMinimal, {"scheme.name=conventional", "scheme.pair_precision=single"}), "");
   std::string e = error_of(kMinimal, {"scheme.name=improved", "scheme.pair_precision=single"});
   EXPECT_NE(e.find("scheme.pair_precision"), std::string::npos) << e;

@@ -172,7 +172,8 @@ TEST(FlatFlume, DeltaPlusKeepsTheWaveOverAWavelength) {
 }
 
 TEST(FlatFlume, SinglePrecisionPairsCarryTheWaveAsDouble) {
-  // The same run with the pair terms in float: its rounding (about 1e-6 of
+  // Delta-plus's run (its pair terms in float, the default) against the same
+  // run in double: the float rounding (about 1e-6 of
   // each pair's share) makes another realisation of the same flow, not
   // another wave. Measured (2026-12-24): the first harmonic within 0.53% of
   // the double run's at every gauge of the array (mean +0.06%), zero
@@ -180,7 +181,7 @@ TEST(FlatFlume, SinglePrecisionPairsCarryTheWaveAsDouble) {
   // 4.74% against 4.81%. Bounds: the first harmonic within 2% everywhere (a
   // margin of four; a staged column wrong or a neighbour lost changes the
   // wave by far more) and the double run's own bound on the loss.
-  const auto d = waves("delta-plus"), s = waves("single");
+  const auto d = waves("double"), s = waves("delta-plus");
   int compared = 0;
   for (const auto& [name, g] : d.at("gauges").items()) {
     if (!g.contains("harmonic_heights")) continue;

@@ -20,9 +20,10 @@
 //   boundaries through a halo refresh;
 // - the reef tank with scheme.integrator = "symplectic-euler": two passes,
 //   the second replaying the recorded pairs.
-// - the reef tank with scheme.pair_precision = "single": its one pass in
-//   float over each cell's staged candidates (halo ones among them), the
-//   cells' corners taken from the grid every rank shares.
+// - the reef tank runs its pass in single precision by default
+//   (scheme.pair_precision): in float over each cell's staged candidates
+//   (halo ones among them), the cells' corners taken from the grid every
+//   rank shares; "reef-tank-double" is the same pass in double.
 //
 // Why bitwise is the right tolerance: a cell is wholly owned or wholly halo on
 // any rank, the cell sort orders each cell by global id, so every neighbour
@@ -146,7 +147,7 @@ TEST_P(Equivalence, SameParticlesDiagnosticsAndGaugesAsOneProcess) {
 std::vector<Case> cases() {
   std::vector<Case> v;
   for (const char* scene : {"dam-break", "reef-tank", "dam-break-delta-plus", "dam-break-conventional",
-                            "reef-tank-symplectic-euler", "reef-tank-single"})
+                            "reef-tank-symplectic-euler", "reef-tank-double"})
     for (int k = 1; k <= 4; ++k)
       for (int t = 1; t <= 2; ++t) v.push_back({scene, k, t});
   return v;

@@ -50,19 +50,24 @@ void compare(const std::string& scheme, const std::vector<std::string>& extra = 
 TEST(Simulation, ImprovedFastLoopsEqualReference) { compare("improved"); }
 TEST(Simulation, ConventionalFastLoopsEqualReference) { compare("conventional"); }
 // Delta-plus with the leap-frog: one fused pass with the renormalisation
-// sums, the shift and the wall images, nothing recorded.
-TEST(Simulation, DeltaPlusLeapFrogFastLoopsEqualReference) { compare("delta-plus", {"scheme.integrator=leap-frog"}); }
+// sums, the shift and the wall images, nothing recorded; its pair terms in
+// double here (the single-precision loop is held to the reference loop in
+// test_pair_loop_single).
+TEST(Simulation, DeltaPlusLeapFrogFastLoopsEqualReference) {
+  compare("delta-plus", {"scheme.integrator=leap-frog", "scheme.pair_precision=double"});
+}
 
 // The leap-frog's fused pass adds continuity, the diffusion and the
 // renormalisation sums to the same blocks of the same pairs as symplectic
 // Euler's force pass, each output in its own lanes: the first step's
 // accelerations (both at r^0, v^0, rho^0, wall images included) are
-// bitwise the force pass's. The densities are not: the leap-frog's
-// continuity sees v^0, symplectic Euler's v^1.
+// bitwise the force pass's (both in double). The densities are not: the
+// leap-frog's continuity sees v^0, symplectic Euler's v^1.
 TEST(Simulation, LeapFrogFusedPassGivesTheForcePassAccelerations) {
   auto first_step = [](const std::string& integrator) {
-    const Scene sc = builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus",
-                                           "scheme.density_diffusion=fourtakas", "scheme.integrator=" + integrator});
+    const Scene sc =
+        builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus", "scheme.density_diffusion=fourtakas",
+                              "scheme.integrator=" + integrator, "scheme.pair_precision=double"});
     SerialDomain dom;
     Simulation sim(sc, dom, Threading::openmp);
     sim.step();

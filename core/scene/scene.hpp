@@ -182,8 +182,9 @@ struct Choices<PairPrecision> {
                             "in double. Each pair's share is rounded to about 1e-6 of itself (1e-5 where it "
                             "takes a difference of two densities); results stay the same at any ranks and "
                             "threads but differ from double's in the last digits. The leap-frog's one pass "
-                            "only; 1.33 to 1.37 times double's particle-steps per second on the reef tank at "
-                            "the paper's dp (perf/speed.md, which also gives what it changes in the waves)."}};
+                            "only; 1.5 to 1.6 times double's particle-steps per second on the reef tank at the "
+                            "paper's dp (perf/speed.md); the waves within the scatter of runs that should "
+                            "agree (perf/accuracy/README.md)."}};
 };
 
 /// [scheme]

@@ -86,8 +86,21 @@ const std::vector<Key<SchemeParams>>& SchemeParams::keys() {
                     }),
                 "the time integrator (core/physics/integrators.hpp); the conventional scheme takes only "
                 "\"leap-frog\":"),
-      choice<P>("pair_precision", &P::pair_precision, PairPrecision::double_,
-                "the precision of the pair terms (needs `integrator = \"leap-frog\"`):"),
+      // After integrator, which its default depends on. Delta-plus's single
+      // precision carried the waves as double did, within the scatter of
+      // runs that should agree: standing wave, flat flume over ten
+      // wavelengths, still tank for 60 s, reef tank A4 at dp = 10 and 5 mm
+      // (perf/accuracy/README.md); the paper's schemes keep double.
+      choice<P>("pair_precision", &P::pair_precision,
+                Default<PairPrecision, P>::derived(
+                    "`\"single\"` (delta-plus with the leap-frog), `\"double\"` (the paper's schemes; "
+                    "delta-plus with symplectic Euler)",
+                    [](const P& p) {
+                      return p.name == SchemeKind::delta_plus && p.integrator == IntegratorKind::leap_frog
+                                 ? PairPrecision::single
+                                 : PairPrecision::double_;
+                    }),
+                "the precision of the pair terms (`\"single\"` needs `integrator = \"leap-frog\"`):"),
   };
   return k;
 }
