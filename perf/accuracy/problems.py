@@ -401,6 +401,11 @@ PROBLEMS = {
             # hours on one free core).
             "single": [(f"delta-plus dp={dp} single", ["scheme.name=delta-plus", f"particles.dp={dp}",
                                                         "scheme.pair_precision=single"]) for dp in (0.01, 0.005)],
+            # Longer steps at the preview's dp (delta-plus's default precision,
+            # single): against the "single" sweep's dp = 10 mm row (0.2, the
+            # scene's factor). About 7 minutes each on two free cores.
+            "dt": [(f"delta-plus dp=0.01 dt={f}", ["scheme.name=delta-plus", "particles.dp=0.01",
+                                                    f"time.dt_factor={f}"]) for f in (0.25, 0.3)],
         },
         "post": convergence,
     },
