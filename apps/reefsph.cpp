@@ -240,8 +240,7 @@ int main(int argc, char** argv) {
     }
     Config cfg = open_scene(scene, all_sets);
     Scene sc = read_scene(cfg);
-    if (resume_point)
-      match_resume_point(sc, *resume_point, resume_dir, cfg.root().table("scheme").has("pair_precision"));
+    if (resume_point) match_resume_point(sc, cfg, *resume_point, resume_dir);
     if (app.got_subcommand("check")) {
       SerialDomain domain;
       Simulation sim(sc, domain, Threading::serial);

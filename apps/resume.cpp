@@ -66,12 +66,12 @@ ResumePoint load_resume_point(const std::filesystem::path& dir) {
   return rp;
 }
 
-void match_resume_point(Scene& sc, const ResumePoint& rp, const std::filesystem::path& dir, bool precision_given) {
+void match_resume_point(Scene& sc, Config& cfg, const ResumePoint& rp, const std::filesystem::path& dir) {
   const auto& m = rp.meta;
   // Delta-plus's pair precision became single by default on 2026-12-25: a
   // run that left the key to its default continues as its checkpoint ran,
   // in double when the checkpoint says so or is older than the key.
-  if (!precision_given) {
+  if (!cfg.root().table("scheme").has("pair_precision")) {
     std::string then = "double";
     const auto& par = m.at("parameters");
     if (par.contains("scheme") && par.at("scheme").contains("pair_precision"))

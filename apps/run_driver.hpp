@@ -50,9 +50,8 @@ ResumePoint load_resume_point(const std::filesystem::path& dir);
 /// checkpoint intervals and the parallel layout) is an InputError naming the
 /// keys, as is a time.end before the checkpoint. A key whose default has
 /// changed since (scheme.pair_precision) takes the checkpoint's value unless
-/// the scene or a --set gives it (`precision_given`).
-void match_resume_point(Scene& scene, const ResumePoint& resume, const std::filesystem::path& dir,
-                        bool precision_given);
+/// the scene or a --set gives it (`cfg`, the document `scene` was read from).
+void match_resume_point(Scene& scene, Config& cfg, const ResumePoint& resume, const std::filesystem::path& dir);
 
 /// The time now, UTC, as 2026-12-15T07:39:29Z.
 std::string utc_now();

@@ -176,39 +176,21 @@ class CellList {
     for (auto i = begin(r); i < end(r); ++i) fn(i);
     for (auto i = halo_begin(r); i < halo_end(r); ++i) fn(i);
   }
-  /// Morton ranks of the 3^D cells around cell rank r (-1 outside the
-  /// grid), x fastest. Worked out at each call (a few loads, once a cell a
-  /// pass) rather than stored: a table of them would weigh 4 x 3^D bytes a
-  /// cell, about 10 bytes a particle in a flume whose grid covers the air.
+  /// Morton ranks of the 3 x 3 cells around cell rank r (-1 outside the
+  /// grid), x fastest. Worked out at each call (nine loads, once a cell a
+  /// pass) rather than stored: a table of them would weigh 36 bytes a cell,
+  /// about 10 bytes a particle in a flume whose grid covers the air.
   std::array<std::int32_t, kStencil> stencil(std::size_t r) const {
+    static_assert(D == 2, "the stencil is worked out for two dimensions, the engine's");
     std::array<std::int32_t, kStencil> out{};
-    if constexpr (D == 2) {  // the engine's case, without the general loop's carries
-      const long nx = grid_.n[0], ny = grid_.n[1];
-      const long l = linear_of_rank_[r], cx = l % nx, cy = l / nx;
-      std::size_t k = 0;
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx, ++k) {
-          const bool inside = cx + dx >= 0 && cx + dx < nx && cy + dy >= 0 && cy + dy < ny;
-          out[k] = inside ? static_cast<std::int32_t>(rank_of_linear_[static_cast<std::size_t>(l + dy * nx + dx)]) : -1;
-        }
-      return out;
-    }
-    const auto c = grid_.coords(linear_of_rank_[r]);
-    std::array<int, D> off{};
-    off.fill(-1);
-    for (int s = 0; s < kStencil; ++s) {
-      std::array<int, D> nb{};
-      bool inside = true;
-      for (int d = 0; d < D; ++d) {
-        nb[d] = c[d] + off[d];
-        inside = inside && nb[d] >= 0 && nb[d] < grid_.n[d];
+    const long nx = grid_.n[0], ny = grid_.n[1];
+    const long l = linear_of_rank_[r], cx = l % nx, cy = l / nx;
+    std::size_t k = 0;
+    for (long dy = -1; dy <= 1; ++dy)
+      for (long dx = -1; dx <= 1; ++dx, ++k) {
+        const bool inside = cx + dx >= 0 && cx + dx < nx && cy + dy >= 0 && cy + dy < ny;
+        out[k] = inside ? static_cast<std::int32_t>(rank_of_linear_[static_cast<std::size_t>(l + dy * nx + dx)]) : -1;
       }
-      out[static_cast<std::size_t>(s)] = inside ? static_cast<std::int32_t>(rank_of_linear_[grid_.linear(nb)]) : -1;
-      for (int d = 0; d < D; ++d) {  // next offset in {-1,0,1}^D, x fastest
-        if (++off[d] <= 1) break;
-        off[d] = -1;
-      }
-    }
     return out;
   }
   /// Particles, owned and halo, in the cells of `stencil`.
