@@ -406,6 +406,11 @@ PROBLEMS = {
             # scene's factor). About 7 minutes each on two free cores.
             "dt": [(f"delta-plus dp=0.01 dt={f}", ["scheme.name=delta-plus", "particles.dp=0.01",
                                                     f"time.dt_factor={f}"]) for f in (0.25, 0.3)],
+            # The deciding run for the longer step: dp = 5 mm at 0.3, against
+            # the "single" sweep's dp = 5 mm row (0.2). About an hour on one
+            # free core.
+            "dt5": [("delta-plus dp=0.005 dt=0.3", ["scheme.name=delta-plus", "particles.dp=0.005",
+                                                     "time.dt_factor=0.3"])],
         },
         "post": convergence,
     },
