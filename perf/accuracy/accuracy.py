@@ -60,14 +60,18 @@ def row_of(problem, label, run, sets):
     p, t = meta["parameters"], meta["timing"]
     par = meta.get("parallel", {})
     ranks, threads = int(par.get("ranks", 1)), int(par.get("threads", 1))
-    # A settling phase (before t = 0) is simulated time the run paid for.
+    # A settling phase (before t = 0) is simulated time the run paid for,
+    # and its wall time (kept apart in run.json) is part of the cost.
     settle = float(p.get("settle", {}).get("time", 0.0)) if "settle" in meta else 0.0
+    settle_wall = float(meta["settle"].get("wall_seconds", 0.0)) if "settle" in meta else 0.0
     simulated = float(t["simulated_time"]) + settle
     error, extra = problems.PROBLEMS[problem]["error"](run)
     # The pair precision as the run resolved it (delta-plus's default is
     # single since 2026-12-25; before, every run without the key set was
     # double): problems that compare the two read it from here.
     extra["pair_precision"] = p["scheme"].get("pair_precision", "double")
+    if settle > 0.0:
+        extra["settle_wall_seconds"] = settle_wall
     cores = ranks * threads
     row = {
         "problem": problem,
@@ -85,7 +89,7 @@ def row_of(problem, label, run, sets):
         "threads": threads,
         "cores": cores,
         "simulated_seconds": simulated,
-        "cost_core_s_per_s": float(t["wall_seconds"]) * cores / simulated,
+        "cost_core_s_per_s": (float(t["wall_seconds"]) + settle_wall) * cores / simulated,
         "error": error,
         "extra": json.dumps(extra, sort_keys=True),
         "sets": " ".join(sets),
