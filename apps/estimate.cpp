@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <ostream>
 #include <sstream>
@@ -35,30 +36,51 @@ std::string cpu_name() {
   return "unknown";
 }
 
-/// Seconds per particle-step of `scheme` at `threads` and the scene's kernel,
-/// from the calibration: linear in the pairs per particle between (and
-/// beyond) the two kernels measured. nullopt when the scheme is missing.
-/// `used_threads` says which thread count's entries were used.
-std::optional<double> cost_per_particle_step(const nlohmann::json& cal, const std::string& scheme, int threads,
-                                             double h_over_dp, int& used_threads) {
-  // The entries at the largest calibrated thread count not above `threads`.
-  used_threads = 0;
-  for (const auto& e : cal.at("rates"))
-    if (e.at("scheme") == scheme && e.at("threads").get<int>() <= threads)
-      used_threads = std::max(used_threads, e.at("threads").get<int>());
-  if (used_threads == 0) return std::nullopt;
-  std::vector<std::pair<double, double>> pts;  // (pairs per particle, seconds per particle-step)
-  for (const auto& e : cal.at("rates"))
-    if (e.at("scheme") == scheme && e.at("threads").get<int>() == used_threads)
-      pts.emplace_back(pairs_per_particle(e.at("h_over_dp").get<double>()),
-                       1.0 / e.at("particle_steps_per_second").get<double>());
-  if (pts.empty()) return std::nullopt;
+/// Seconds per particle-step from one calibrated size's entries (pairs per
+/// particle, seconds per particle-step): linear in the pairs per particle
+/// between (and beyond) the two kernels measured.
+double cost_at_kernel(std::vector<std::pair<double, double>> pts, double h_over_dp) {
   std::sort(pts.begin(), pts.end());
   const double p = pairs_per_particle(h_over_dp);
   if (pts.size() == 1 || pts.front().first == pts.back().first) return pts.front().second * p / pts.front().first;
   const auto& [p0, c0] = pts.front();
   const auto& [p1, c1] = pts.back();
   return std::max(c0 + (c1 - c0) * (p - p0) / (p1 - p0), 0.25 * c0);
+}
+
+/// Seconds per particle-step of `scheme` at `threads`, the scene's kernel and
+/// `particles`, from the calibration: at each calibrated size, linear in
+/// the pairs per particle between the two kernels (cost_at_kernel); between
+/// the smallest and the largest size, linear in 1 / sqrt(particles) (the
+/// share of particles near the walls and the surface, whose work is extra,
+/// falls so in a tank of fixed shape), and outside them the nearest size's.
+/// A calibration of one size (written before sizes were recorded) gives its
+/// rate at any size. nullopt when the scheme is missing. `used_threads` says
+/// which thread count's entries were used.
+std::optional<double> cost_per_particle_step(const nlohmann::json& cal, const std::string& scheme, int threads,
+                                             double h_over_dp, double particles, int& used_threads) {
+  // The entries at the largest calibrated thread count not above `threads`.
+  used_threads = 0;
+  for (const auto& e : cal.at("rates"))
+    if (e.at("scheme") == scheme && e.at("threads").get<int>() <= threads)
+      used_threads = std::max(used_threads, e.at("threads").get<int>());
+  if (used_threads == 0) return std::nullopt;
+  // Per calibrated size: (pairs per particle, seconds per particle-step).
+  std::map<double, std::vector<std::pair<double, double>>> sizes;
+  const double whole = cal.value("particles", 0.0);
+  for (const auto& e : cal.at("rates"))
+    if (e.at("scheme") == scheme && e.at("threads").get<int>() == used_threads)
+      sizes[e.value("particles", whole)].emplace_back(pairs_per_particle(e.at("h_over_dp").get<double>()),
+                                                      1.0 / e.at("particle_steps_per_second").get<double>());
+  if (sizes.empty()) return std::nullopt;
+  const auto& [n0, small] = *sizes.begin();
+  const auto& [n1, large] = *sizes.rbegin();
+  const double c0 = cost_at_kernel(small, h_over_dp);
+  if (sizes.size() == 1 || n0 <= 0.0) return c0;
+  const double c1 = cost_at_kernel(large, h_over_dp);
+  const double n = std::clamp(particles, n0, n1);
+  const double x = 1.0 / std::sqrt(n), x0 = 1.0 / std::sqrt(n0), x1 = 1.0 / std::sqrt(n1);
+  return c1 + (c0 - c1) * (x - x1) / (x0 - x1);
 }
 
 }  // namespace
@@ -85,7 +107,7 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
   cal["code_version"] = code_version();
   cal["date"] = utc_now();
   cal["cpu"] = cpu_name();
-  cal["scene"] = "reef-tank (the built-in scene, dp = 10 mm)";
+  cal["scene"] = "reef-tank (the built-in scene, dp = 10 mm and 5 mm)";
   cal["steps"] = steps;
   cal["rates"] = nlohmann::json::array();
   std::vector<int> thread_counts{1};
@@ -93,47 +115,64 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
   // Each scheme as it runs by default, delta-plus on both integrators
   // (rate_key names them: "delta-plus" is symplectic Euler's, as in
   // calibrations written before the leap-frog became its default), and the
-  // leap-frog's schemes with their pairs in single precision.
+  // leap-frog's schemes with their pairs in double and in single precision,
+  // each named (delta-plus on the leap-frog is single unless told).
   struct Variant {
     const char *name, *integrator, *precision;
   };
   const std::array<Variant, 6> schemes{{{"improved", nullptr, nullptr},
-                                        {"conventional", nullptr, nullptr},
+                                        {"conventional", nullptr, "double"},
                                         {"delta-plus", "symplectic-euler", nullptr},
-                                        {"delta-plus", "leap-frog", nullptr},
+                                        {"delta-plus", "leap-frog", "double"},
                                         {"conventional", nullptr, "single"},
                                         {"delta-plus", "leap-frog", "single"}}};
-  for (const auto& [name, integrator, precision] : schemes)
-    for (const double h : {1.25, 2.5})
-      for (const int t : thread_counts) {
-        std::vector<std::string> sets{std::string("scheme.name=") + name, "particles.h_over_dp=" + std::to_string(h),
-                                      "settle.time=0.01"};
-        if (integrator) sets.push_back(std::string("scheme.integrator=") + integrator);
-        if (precision) sets.push_back(std::string("scheme.pair_precision=") + precision);
-        Config cfg = open_scene("reef-tank", sets);
-        const Scene sc = read_scene(cfg);
-        const std::string scheme = rate_key(sc);
-        omp_set_num_threads(t);
-        SerialDomain domain;
-        Simulation sim(sc, domain, Threading::openmp);
-        for (int i = 0; i < 10; ++i) sim.step();  // the neighbour list and image slots sized
-        // The median of three timed stretches: one stretch slowed by another
-        // job on the machine does not set the rate.
-        std::array<double, 3> rates{};
-        const double n = static_cast<double>(sim.global_particles());
-        for (double& rate : rates) {
-          const auto t0 = std::chrono::steady_clock::now();
-          for (int i = 0; i < steps; ++i) sim.step();
-          rate = n * steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Two sizes, so that check can tell a production run's rate from a
+  // preview's: the share of particles near the walls and the surface, whose
+  // work is extra, halves with dp (one thread, delta-plus in single
+  // precision, 2026-12-25: 3.19 M particle-steps/s at dp = 10 mm, 3.83 M at
+  // 5 mm, 3.9-4.0 M at 2.5 mm). The finer size's stretches are a quarter as
+  // many steps, the same particle-steps.
+  struct Size {
+    double dp;
+    int steps;
+  };
+  const std::array<Size, 2> sizes{{{0.01, steps}, {0.005, std::max(10, steps / 4)}}};
+  for (const auto& [dp, size_steps] : sizes)
+    for (const auto& [name, integrator, precision] : schemes)
+      for (const double h : {1.25, 2.5})
+        for (const int t : thread_counts) {
+          std::vector<std::string> sets{std::string("scheme.name=") + name, "particles.h_over_dp=" + std::to_string(h),
+                                        "settle.time=0.01", "particles.dp=" + std::to_string(dp)};
+          if (integrator) sets.push_back(std::string("scheme.integrator=") + integrator);
+          if (precision) sets.push_back(std::string("scheme.pair_precision=") + precision);
+          Config cfg = open_scene("reef-tank", sets);
+          const Scene sc = read_scene(cfg);
+          const std::string scheme = rate_key(sc);
+          omp_set_num_threads(t);
+          SerialDomain domain;
+          Simulation sim(sc, domain, Threading::openmp);
+          for (int i = 0; i < 10; ++i) sim.step();  // the neighbour list and image slots sized
+          // The median of three timed stretches: one stretch slowed by another
+          // job on the machine does not set the rate.
+          std::array<double, 3> rates{};
+          const double n = static_cast<double>(sim.global_particles());
+          for (double& rate : rates) {
+            const auto t0 = std::chrono::steady_clock::now();
+            for (int i = 0; i < size_steps; ++i) sim.step();
+            rate = n * size_steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          }
+          std::sort(rates.begin(), rates.end());
+          const double rate = rates[1];
+          log << "reefsph: calibrate: " << scheme << ", dp = " << dp << " m (" << static_cast<long>(n)
+              << " particles), h = " << h << " dp, " << t << " thread(s): " << rate / 1e6 << " M particle-steps/s\n";
+          if (!cal.contains("particles")) cal["particles"] = static_cast<long>(n);  // the smallest size's
+          cal["rates"].push_back({{"scheme", scheme},
+                                  {"h_over_dp", h},
+                                  {"threads", t},
+                                  {"particles", static_cast<long>(n)},
+                                  {"dp", dp},
+                                  {"particle_steps_per_second", rate}});
         }
-        std::sort(rates.begin(), rates.end());
-        const double rate = rates[1];
-        log << "reefsph: calibrate: " << scheme << ", h = " << h << " dp, " << t << " thread(s): " << rate / 1e6
-            << " M particle-steps/s\n";
-        cal["particles"] = static_cast<long>(n);
-        cal["rates"].push_back(
-            {{"scheme", scheme}, {"h_over_dp", h}, {"threads", t}, {"particle_steps_per_second", rate}});
-      }
   omp_set_num_threads(threads);
   return cal;
 }
@@ -242,7 +281,7 @@ Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::js
                          "wall time");
   } else {
     int used = 0;
-    const auto cost = cost_per_particle_step(*calibration, scheme, threads, s.particles.h_over_dp, used);
+    const auto cost = cost_per_particle_step(*calibration, scheme, threads, s.particles.h_over_dp, n, used);
     if (!cost) {
       e.warnings.push_back("the calibration has no rate for " + scheme + " at " + std::to_string(threads) +
                            " thread(s) or fewer: run `reefsph calibrate` again");

@@ -27,10 +27,11 @@ std::filesystem::path calibration_path();
 /// runs with the leap-frog.
 std::string rate_key(const Scene& s);
 
-/// Measures particle-steps per second of each scheme at h = 1.5 dp and
-/// 2 dp on the reef-tank preview (about 18,000 particles; the median of
-/// three stretches of `steps` steps after ten warm-up steps), at 1 thread
-/// and at `threads`; progress to `log`. The result is what `calibration_path()` holds.
+/// Measures particle-steps per second of each scheme at h = 1.25 dp and
+/// 2.5 dp on the reef tank at dp = 10 mm (17,887 particles; the median of
+/// three stretches of `steps` steps after ten warm-up steps) and at 5 mm
+/// (71,842; stretches of steps / 4), at 1 thread and at `threads`; progress
+/// to `log`. The result is what `calibration_path()` holds.
 nlohmann::json calibrate(int threads, int steps, std::ostream& log);
 
 struct Estimate {

@@ -133,13 +133,15 @@ int main(int argc, char** argv) {
   int calibration_steps = 200;
   auto* calibrate_cmd = app.add_subcommand(
       "calibrate",
-      "Measure this machine's particle-steps per second for every scheme (the reef tank at dp = 10 mm, h = 1.25 and "
-      "2.5 dp (the paper's schemes' and delta-plus's kernels), 1 thread and --threads) and save them for `check`'s "
-      "wall-time estimate (a few minutes)");
+      "Measure this machine's particle-steps per second for every scheme (the reef tank at dp = 10 and 5 mm, h = "
+      "1.25 and 2.5 dp (the paper's schemes' and delta-plus's kernels), 1 thread and --threads) and save them for "
+      "`check`'s wall-time estimate (a few minutes)");
   calibrate_cmd->add_option("--threads", threads, "threads of the multi-threaded measurement (default: as `run`)")
       ->check(CLI::PositiveNumber);
   calibrate_cmd
-      ->add_option("--steps", calibration_steps, "steps per timed stretch, three per measurement (default 200)")
+      ->add_option(
+          "--steps", calibration_steps,
+          "steps per timed stretch at dp = 10 mm, three per measurement; a quarter as many at 5 mm (default 200)")
       ->check(CLI::PositiveNumber);
   calibrate_cmd->add_option("--out", out,
                             "calibration file (default: $REEFSPH_CALIBRATION, else "

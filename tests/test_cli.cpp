@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -218,6 +220,85 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
     auto [u, long_wave] = estimate("--set wave.generation=second-order --set wave.period=3");
     EXPECT_NEAR(u["estimate"]["ursell_number"].value<double>().value(), 41.0, 0.1);
     EXPECT_NE(long_wave.find("Ursell number"), std::string::npos) << long_wave;
+  }
+}
+
+TEST(Cli, CalibrateMeasuresEverySchemeAtBothSizes) {
+  // Every scheme that check can be asked about (rate_key's names), at both
+  // kernels and at the two sizes check interpolates between, whose particle
+  // counts are those check derives for the reef tank at dp = 10 and 5 mm;
+  // each rate a finite particle-steps per second. Then check reads them.
+  const auto dir = temp_dir("calibrate");
+  const auto cal = dir / "calibration.json";
+  const Result r = run("calibrate --threads 1 --steps 1 --out " + cal.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(cal);
+  const auto j = nlohmann::json::parse(in);
+  auto particles_at = [](const std::string& dp) {
+    const Result c = run("check reef-tank --set particles.dp=" + dp);
+    EXPECT_EQ(c.code, 0) << c.output;
+    return toml::parse(c.output)["derived"]["particles"].value<long>().value();
+  };
+  const long coarse = particles_at("0.01"), fine = particles_at("0.005");
+  int found = 0;
+  for (const std::string scheme : {"improved", "conventional", "delta-plus", "delta-plus+leap-frog",
+                                   "conventional+single", "delta-plus+leap-frog+single"})
+    for (const double h : {1.25, 2.5})
+      for (const long n : {coarse, fine}) {
+        int hits = 0;
+        for (const auto& e : j.at("rates"))
+          if (e.at("scheme") == scheme && e.at("h_over_dp") == h && e.at("particles") == n && e.at("threads") == 1) {
+            const double rate = e.at("particle_steps_per_second").get<double>();
+            EXPECT_TRUE(std::isfinite(rate) && rate > 0.0) << scheme << " at " << n;
+            ++hits;
+          }
+        EXPECT_EQ(hits, 1) << scheme << ", h = " << h << " dp, " << n << " particles";
+        found += hits;
+      }
+  EXPECT_EQ(found, 24);
+  const Result c = run_env("REEFSPH_CALIBRATION=" + cal.string(), "check reef-tank --threads 1");
+  ASSERT_EQ(c.code, 0) << c.output;
+  EXPECT_GT(toml::parse(c.output)["estimate"]["wall_seconds"].value<double>().value_or(0.0), 0.0) << c.output;
+}
+
+TEST(Cli, CheckEstimatesBetweenTheCalibratedSizes) {
+  // calibrate measures two sizes of the reef tank; check takes the cost per
+  // particle-step linear in 1 / sqrt(particles) between them (a tank of
+  // fixed shape: the share of particles near its walls and surface falls
+  // so) and the nearest size's outside them. Made-up rates at 10,000 and
+  // 40,000 particles (1 / sqrt(N) = 0.01 and 0.005): 1 and 0.5 us a
+  // particle-step.
+  const auto dir = temp_dir("calibration-sizes");
+  const auto cal = dir / "calibration.json";
+  std::ofstream(cal) << R"({"date": "test", "cpu": "test", "particles": 10000, "rates": [
+      {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 10000,
+       "particle_steps_per_second": 1.0e6},
+      {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 40000,
+       "particle_steps_per_second": 2.0e6}]})";
+  auto cost = [&](const std::string& sets) {
+    const Result r = run_env("REEFSPH_CALIBRATION=" + cal.string(), "check reef-tank --threads 1 " + sets);
+    EXPECT_EQ(r.code, 0) << r.output;
+    const toml::table t = toml::parse(r.output);
+    const double n = static_cast<double>(t["derived"]["particles"].value<long>().value());
+    return std::pair{n, t["estimate"]["wall_seconds"].value<double>().value() /
+                            t["estimate"]["particle_steps"].value<double>().value()};
+  };
+  {
+    const auto [n, c] = cost("");  // dp = 10 mm: 17,887 particles, between the two
+    ASSERT_GT(n, 10000.0);
+    ASSERT_LT(n, 40000.0);
+    const double want = 0.5e-6 + 0.5e-6 * (1.0 / std::sqrt(n) - 0.005) / 0.005;
+    EXPECT_NEAR(c, want, 1e-9 * want);
+  }
+  {
+    const auto [n, c] = cost("--set particles.dp=0.005");  // 71,842: the larger size's rate
+    ASSERT_GT(n, 40000.0);
+    EXPECT_NEAR(c, 0.5e-6, 1e-15);
+  }
+  {
+    const auto [n, c] = cost("--set particles.dp=0.02");  // fewer than 10,000: the smaller size's
+    ASSERT_LT(n, 10000.0);
+    EXPECT_NEAR(c, 1.0e-6, 1e-15);
   }
 }
 
