@@ -234,6 +234,10 @@ def run_sweep(a):
         made.append(row)
         print(f"{label}: error {float(row['error']):.3g}%, {float(row['cost_core_s_per_s']):.4g} core-s per s")
     rows = [r for r in read_csv(csv_path) if r["problem"] == a.problem]
+    if not rows:
+        # Every run of the sweep failed and the CSV held none before.
+        print(f"accuracy.py: {csv_path} holds no run of {a.problem}: no chart", file=sys.stderr)
+        return 1
     prefix = a.chart or os.path.splitext(csv_path)[0]
     pts, front = chart(rows, prefix, a.problem)
     if a.check:
