@@ -38,25 +38,33 @@ std::string cpu_name() {
 
 /// Seconds per particle-step from one calibrated size's entries (pairs per
 /// particle, seconds per particle-step): linear in the pairs per particle
-/// between (and beyond) the two kernels measured.
+/// between the two kernels measured nearest (beyond them, along the nearest
+/// two). The cost is not linear over the whole range (perf/accuracy,
+/// "What check predicts"), so calibrate measures the wave scenes' h = 2 dp
+/// besides the paper's 1.25 and 2.5.
 double cost_at_kernel(std::vector<std::pair<double, double>> pts, double h_over_dp) {
   std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+            pts.end());
   const double p = pairs_per_particle(h_over_dp);
-  if (pts.size() == 1 || pts.front().first == pts.back().first) return pts.front().second * p / pts.front().first;
-  const auto& [p0, c0] = pts.front();
-  const auto& [p1, c1] = pts.back();
-  return std::max(c0 + (c1 - c0) * (p - p0) / (p1 - p0), 0.25 * c0);
+  if (pts.size() == 1) return pts.front().second * p / pts.front().first;
+  std::size_t i = 1;  // the segment [i - 1, i] holding p, or the nearest one
+  while (i + 1 < pts.size() && p > pts[i].first) ++i;
+  const auto& [p0, c0] = pts[i - 1];
+  const auto& [p1, c1] = pts[i];
+  return std::max(c0 + (c1 - c0) * (p - p0) / (p1 - p0), 0.25 * pts.front().second);
 }
 
 /// Seconds per particle-step of `scheme` at `threads`, the scene's kernel and
 /// `particles`, from the calibration: at each calibrated size, linear in
-/// the pairs per particle between the two kernels (cost_at_kernel); between
-/// the smallest and the largest size, linear in 1 / sqrt(particles) (the
-/// share of particles near the walls and the surface, whose work is extra,
-/// falls so in a tank of fixed shape), and outside them the nearest size's.
-/// A calibration of one size (written before sizes were recorded) gives its
-/// rate at any size. nullopt when the scheme is missing. `used_threads` says
-/// which thread count's entries were used.
+/// the pairs per particle between the nearest two kernels (cost_at_kernel);
+/// across sizes, linear in 1 / sqrt(particles) through the smallest and the
+/// largest (the share of particles near the walls and the surface, whose
+/// work is extra, falls so in a tank of fixed shape), beyond them too, but
+/// never under half the largest size's cost. A calibration of one size
+/// (written before sizes were recorded) gives its rate at any size. nullopt
+/// when the scheme is missing. `used_threads` says which thread count's
+/// entries were used.
 std::optional<double> cost_per_particle_step(const nlohmann::json& cal, const std::string& scheme, int threads,
                                              double h_over_dp, double particles, int& used_threads) {
   // The entries at the largest calibrated thread count not above `threads`.
@@ -78,9 +86,8 @@ std::optional<double> cost_per_particle_step(const nlohmann::json& cal, const st
   const double c0 = cost_at_kernel(small, h_over_dp);
   if (sizes.size() == 1 || n0 <= 0.0) return c0;
   const double c1 = cost_at_kernel(large, h_over_dp);
-  const double n = std::clamp(particles, n0, n1);
-  const double x = 1.0 / std::sqrt(n), x0 = 1.0 / std::sqrt(n0), x1 = 1.0 / std::sqrt(n1);
-  return c1 + (c0 - c1) * (x - x1) / (x0 - x1);
+  const double x = 1.0 / std::sqrt(std::max(particles, 1.0)), x0 = 1.0 / std::sqrt(n0), x1 = 1.0 / std::sqrt(n1);
+  return std::max(c1 + (c0 - c1) * (x - x1) / (x0 - x1), 0.5 * c1);
 }
 
 }  // namespace
@@ -139,7 +146,7 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
   const std::array<Size, 2> sizes{{{0.01, steps}, {0.005, std::max(10, steps / 4)}}};
   for (const auto& [dp, size_steps] : sizes)
     for (const auto& [name, integrator, precision] : schemes)
-      for (const double h : {1.25, 2.5})
+      for (const double h : {1.25, 2.0, 2.5})
         for (const int t : thread_counts) {
           std::vector<std::string> sets{std::string("scheme.name=") + name, "particles.h_over_dp=" + std::to_string(h),
                                         "settle.time=0.01", "particles.dp=" + std::to_string(dp)};

@@ -27,7 +27,7 @@ std::filesystem::path calibration_path();
 /// runs with the leap-frog.
 std::string rate_key(const Scene& s);
 
-/// Measures particle-steps per second of each scheme at h = 1.25 dp and
+/// Measures particle-steps per second of each scheme at h = 1.25, 2 and
 /// 2.5 dp on the reef tank at dp = 10 mm (17,887 particles; the median of
 /// three stretches of `steps` steps after ten warm-up steps) and at 5 mm
 /// (71,842; stretches of steps / 4), at 1 thread and at `threads`; progress

@@ -243,7 +243,7 @@ TEST(Cli, CalibrateMeasuresEverySchemeAtBothSizes) {
   int found = 0;
   for (const std::string scheme : {"improved", "conventional", "delta-plus", "delta-plus+leap-frog",
                                    "conventional+single", "delta-plus+leap-frog+single"})
-    for (const double h : {1.25, 2.5})
+    for (const double h : {1.25, 2.0, 2.5})
       for (const long n : {coarse, fine}) {
         int hits = 0;
         for (const auto& e : j.at("rates"))
@@ -255,19 +255,47 @@ TEST(Cli, CalibrateMeasuresEverySchemeAtBothSizes) {
         EXPECT_EQ(hits, 1) << scheme << ", h = " << h << " dp, " << n << " particles";
         found += hits;
       }
-  EXPECT_EQ(found, 24);
+  EXPECT_EQ(found, 36);
   const Result c = run_env("REEFSPH_CALIBRATION=" + cal.string(), "check reef-tank --threads 1");
   ASSERT_EQ(c.code, 0) << c.output;
   EXPECT_GT(toml::parse(c.output)["estimate"]["wall_seconds"].value<double>().value_or(0.0), 0.0) << c.output;
 }
 
+TEST(Cli, CheckEstimatesAlongTheNearestKernels) {
+  // Three kernels calibrated: the cost is linear in the pairs per particle
+  // (0.9 pi (2h/dp)^2) between the nearest two, not along one line over
+  // all three (made-up rates: 1, 4 and 5 us a particle-step at h = 1.5, 2
+  // and 2.5 dp; the line from the first to the last would read 3.4 us at
+  // h = 2 dp). 2.25 dp lies between the last two, 2.75 dp beyond them.
+  const auto dir = temp_dir("calibration-kernels");
+  const auto cal = dir / "calibration.json";
+  std::ofstream(cal) << R"({"date": "test", "cpu": "test", "rates": [
+      {"scheme": "delta-plus", "h_over_dp": 1.5, "threads": 1, "particle_steps_per_second": 1.0e6},
+      {"scheme": "delta-plus", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 0.25e6},
+      {"scheme": "delta-plus", "h_over_dp": 2.5, "threads": 1, "particle_steps_per_second": 0.2e6}]})";
+  auto cost = [&](const std::string& h) {
+    const Result r = run_env("REEFSPH_CALIBRATION=" + cal.string(),
+                             "check reef-tank --threads 1 --set scheme.integrator=symplectic-euler --set "
+                             "particles.h_over_dp=" +
+                                 h);
+    EXPECT_EQ(r.code, 0) << r.output;
+    const toml::table t = toml::parse(r.output);
+    return t["estimate"]["wall_seconds"].value<double>().value() /
+           t["estimate"]["particle_steps"].value<double>().value();
+  };
+  EXPECT_NEAR(cost("2.0"), 4.0e-6, 1e-15);
+  const double between = (2.25 * 2.25 - 4.0) / (6.25 - 4.0), beyond = (2.75 * 2.75 - 4.0) / (6.25 - 4.0);
+  EXPECT_NEAR(cost("2.25"), 4.0e-6 + between * 1.0e-6, 1e-15);
+  EXPECT_NEAR(cost("2.75"), 4.0e-6 + beyond * 1.0e-6, 1e-15);
+}
+
 TEST(Cli, CheckEstimatesBetweenTheCalibratedSizes) {
   // calibrate measures two sizes of the reef tank; check takes the cost per
-  // particle-step linear in 1 / sqrt(particles) between them (a tank of
+  // particle-step linear in 1 / sqrt(particles) through them (a tank of
   // fixed shape: the share of particles near its walls and surface falls
-  // so) and the nearest size's outside them. Made-up rates at 10,000 and
-  // 40,000 particles (1 / sqrt(N) = 0.01 and 0.005): 1 and 0.5 us a
-  // particle-step.
+  // so), beyond them too, but at least half the larger size's. Made-up
+  // rates at 10,000 and 40,000 particles (1 / sqrt(N) = 0.01 and 0.005): 1
+  // and 0.5 us a particle-step.
   const auto dir = temp_dir("calibration-sizes");
   const auto cal = dir / "calibration.json";
   std::ofstream(cal) << R"({"date": "test", "cpu": "test", "particles": 10000, "rates": [
@@ -283,22 +311,30 @@ TEST(Cli, CheckEstimatesBetweenTheCalibratedSizes) {
     return std::pair{n, t["estimate"]["wall_seconds"].value<double>().value() /
                             t["estimate"]["particle_steps"].value<double>().value()};
   };
+  auto line = [](double n) { return 0.5e-6 + 0.5e-6 * (1.0 / std::sqrt(n) - 0.005) / 0.005; };
   {
     const auto [n, c] = cost("");  // dp = 10 mm: 17,887 particles, between the two
     ASSERT_GT(n, 10000.0);
     ASSERT_LT(n, 40000.0);
-    const double want = 0.5e-6 + 0.5e-6 * (1.0 / std::sqrt(n) - 0.005) / 0.005;
-    EXPECT_NEAR(c, want, 1e-9 * want);
+    EXPECT_NEAR(c, line(n), 1e-9 * line(n));
+  }
+  for (const std::string dp : {"0.005", "0.02"}) {  // 71,842 and fewer than 10,000: beyond the two
+    const auto [n, c] = cost("--set particles.dp=" + dp);
+    ASSERT_TRUE(n > 40000.0 || n < 10000.0) << n;
+    EXPECT_NEAR(c, line(n), 1e-9 * line(n)) << dp;
   }
   {
-    const auto [n, c] = cost("--set particles.dp=0.005");  // 71,842: the larger size's rate
-    ASSERT_GT(n, 40000.0);
-    EXPECT_NEAR(c, 0.5e-6, 1e-15);
-  }
-  {
-    const auto [n, c] = cost("--set particles.dp=0.02");  // fewer than 10,000: the smaller size's
-    ASSERT_LT(n, 10000.0);
-    EXPECT_NEAR(c, 1.0e-6, 1e-15);
+    // At dp = 2.5 mm (287,714 particles) the line reads 0.43 us, above the
+    // floor; a calibration whose smaller size costs more than twice the
+    // larger's would take a large run below it: half the larger's.
+    std::ofstream(cal) << R"({"date": "test", "cpu": "test", "particles": 10000, "rates": [
+      {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 10000,
+       "particle_steps_per_second": 1.0e6},
+      {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 40000,
+       "particle_steps_per_second": 4.0e6}]})";
+    const auto [n, c] = cost("--set particles.dp=0.0025");
+    ASSERT_GT(n, 200000.0);
+    EXPECT_NEAR(c, 0.125e-6, 1e-15);
   }
 }
 
