@@ -265,7 +265,7 @@ TEST(Cli, CheckEstimatesAlongTheNearestKernels) {
   // Three kernels calibrated: the cost is linear in the pairs per particle
   // (0.9 pi (2h/dp)^2) between the nearest two, not along one line over
   // all three (made-up rates: 1, 4 and 5 us a particle-step at h = 1.5, 2
-  // and 2.5 dp; the line from the first to the last would read 3.4 us at
+  // and 2.5 dp; the line from the first to the last would read 2.75 us at
   // h = 2 dp). 2.25 dp lies between the last two, 2.75 dp beyond them.
   const auto dir = temp_dir("calibration-kernels");
   const auto cal = dir / "calibration.json";
