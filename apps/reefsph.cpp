@@ -133,10 +133,9 @@ int main(int argc, char** argv) {
   int calibration_steps = 200;
   auto* calibrate_cmd = app.add_subcommand(
       "calibrate",
-      "Measure this machine's particle-steps per second for every scheme (the reef tank at dp = 10 and 5 mm, h = "
-      "1.25, 2 and 2.5 dp (the paper's kernel, the wave scenes' and the long flume's), 1 thread and --threads) and "
-      "save them for "
-      "`check`'s wall-time estimate (a few minutes)");
+      "Measure this machine's particle-steps per second for every scheme (the reef tank at dp = 10 and 5 mm, "
+      "h = 1.25, 2 and 2.5 dp (the paper's kernel, the wave scenes' and the long flume's), 1 thread and "
+      "--threads) and save them for `check`'s wall-time estimate (a few minutes)");
   calibrate_cmd->add_option("--threads", threads, "threads of the multi-threaded measurement (default: as `run`)")
       ->check(CLI::PositiveNumber);
   calibrate_cmd

@@ -408,7 +408,8 @@ PROBLEMS = {
                                                     f"time.dt_factor={f}"]) for f in (0.25, 0.3)],
             # The deciding run for the longer step: dp = 5 mm at 0.3, against
             # the "single" sweep's dp = 5 mm row (0.2). About an hour on one
-            # free core.
+            # free core; on 2026-12-25 the health check stopped it at t =
+            # 15.2 s (the run-up on the beach), so it has no row.
             "dt5": [("delta-plus dp=0.005 dt=0.3", ["scheme.name=delta-plus", "particles.dp=0.005",
                                                      "time.dt_factor=0.3"])],
         },
