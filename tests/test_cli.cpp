@@ -131,23 +131,43 @@ TEST(Cli, CheckPrintsTheResolvedSceneAsToml) {
   EXPECT_EQ(t["gauges"]["point"][3]["name"].value<std::string>(), "W4");
 }
 
+namespace {
+
+// A calibration of made-up rates (`json`), so that the estimate's
+// arithmetic is known.
+std::filesystem::path calibration_file(const std::string& name, const std::string& json) {
+  const auto cal = temp_dir(name) / "calibration.json";
+  std::ofstream(cal) << json;
+  return cal;
+}
+
+// `check reef-tank --threads 1 ARGS` reading the calibration `cal`: its
+// output parsed (and as printed), the exit code expected zero.
+std::pair<toml::table, std::string> check_with(const std::filesystem::path& cal, const std::string& args) {
+  const Result r = run_env("REEFSPH_CALIBRATION=" + cal.string(), "check reef-tank --threads 1 " + args);
+  EXPECT_EQ(r.code, 0) << r.output;
+  return {toml::parse(r.output), r.output};
+}
+
+// The estimate's seconds per particle-step.
+double estimated_cost(const toml::table& t) {
+  return t["estimate"]["wall_seconds"].value<double>().value() /
+         t["estimate"]["particle_steps"].value<double>().value();
+}
+
+}  // namespace
+
 TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
   // The wall time is particle-steps times the calibrated cost per
   // particle-step, linear in the pairs per particle (0.9 pi (2h/dp)^2)
   // between the two kernels calibrated: exact at h = 2 dp, interpolated at
   // 1.75 dp. The rates here are made up so that the arithmetic is known.
-  const auto dir = temp_dir("calibration");
-  const auto cal = dir / "calibration.json";
-  std::ofstream(cal) << R"({"date": "test", "cpu": "test", "rates": [
+  const auto cal = calibration_file("calibration", R"({"date": "test", "cpu": "test", "rates": [
       {"scheme": "delta-plus", "h_over_dp": 1.5, "threads": 1, "particle_steps_per_second": 2.0e6},
       {"scheme": "delta-plus", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 1.0e6},
       {"scheme": "delta-plus+leap-frog", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 4.0e6},
-      {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 8.0e6}]})";
-  auto estimate = [&](const std::string& sets) {
-    const Result r = run_env("REEFSPH_CALIBRATION=" + cal.string(), "check reef-tank --threads 1 " + sets);
-    EXPECT_EQ(r.code, 0) << r.output;
-    return std::pair{toml::parse(r.output), r.output};
-  };
+      {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 8.0e6}]})");
+  auto estimate = [&](const std::string& sets) { return check_with(cal, sets); };
   {
     auto [t, out] = estimate("--set scheme.integrator=symplectic-euler");
     const double ps = t["estimate"]["particle_steps"].value<double>().value();
@@ -267,21 +287,13 @@ TEST(Cli, CheckEstimatesAlongTheNearestKernels) {
   // all three (made-up rates: 1, 4 and 5 us a particle-step at h = 1.5, 2
   // and 2.5 dp; the line from the first to the last would read 2.75 us at
   // h = 2 dp). 2.25 dp lies between the last two, 2.75 dp beyond them.
-  const auto dir = temp_dir("calibration-kernels");
-  const auto cal = dir / "calibration.json";
-  std::ofstream(cal) << R"({"date": "test", "cpu": "test", "rates": [
+  const auto cal = calibration_file("calibration-kernels", R"({"date": "test", "cpu": "test", "rates": [
       {"scheme": "delta-plus", "h_over_dp": 1.5, "threads": 1, "particle_steps_per_second": 1.0e6},
       {"scheme": "delta-plus", "h_over_dp": 2.0, "threads": 1, "particle_steps_per_second": 0.25e6},
-      {"scheme": "delta-plus", "h_over_dp": 2.5, "threads": 1, "particle_steps_per_second": 0.2e6}]})";
+      {"scheme": "delta-plus", "h_over_dp": 2.5, "threads": 1, "particle_steps_per_second": 0.2e6}]})");
   auto cost = [&](const std::string& h) {
-    const Result r = run_env("REEFSPH_CALIBRATION=" + cal.string(),
-                             "check reef-tank --threads 1 --set scheme.integrator=symplectic-euler --set "
-                             "particles.h_over_dp=" +
-                                 h);
-    EXPECT_EQ(r.code, 0) << r.output;
-    const toml::table t = toml::parse(r.output);
-    return t["estimate"]["wall_seconds"].value<double>().value() /
-           t["estimate"]["particle_steps"].value<double>().value();
+    return estimated_cost(
+        check_with(cal, "--set scheme.integrator=symplectic-euler --set particles.h_over_dp=" + h).first);
   };
   EXPECT_NEAR(cost("2.0"), 4.0e-6, 1e-15);
   const double between = (2.25 * 2.25 - 4.0) / (6.25 - 4.0), beyond = (2.75 * 2.75 - 4.0) / (6.25 - 4.0);
@@ -296,20 +308,14 @@ TEST(Cli, CheckEstimatesBetweenTheCalibratedSizes) {
   // so), beyond them too, but at least half the larger size's. Made-up
   // rates at 10,000 and 40,000 particles (1 / sqrt(N) = 0.01 and 0.005): 1
   // and 0.5 us a particle-step.
-  const auto dir = temp_dir("calibration-sizes");
-  const auto cal = dir / "calibration.json";
-  std::ofstream(cal) << R"({"date": "test", "cpu": "test", "particles": 10000, "rates": [
+  auto cal = calibration_file("calibration-sizes", R"({"date": "test", "cpu": "test", "particles": 10000, "rates": [
       {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 10000,
        "particle_steps_per_second": 1.0e6},
       {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 40000,
-       "particle_steps_per_second": 2.0e6}]})";
+       "particle_steps_per_second": 2.0e6}]})");
   auto cost = [&](const std::string& sets) {
-    const Result r = run_env("REEFSPH_CALIBRATION=" + cal.string(), "check reef-tank --threads 1 " + sets);
-    EXPECT_EQ(r.code, 0) << r.output;
-    const toml::table t = toml::parse(r.output);
-    const double n = static_cast<double>(t["derived"]["particles"].value<long>().value());
-    return std::pair{n, t["estimate"]["wall_seconds"].value<double>().value() /
-                            t["estimate"]["particle_steps"].value<double>().value()};
+    const toml::table t = check_with(cal, sets).first;
+    return std::pair{static_cast<double>(t["derived"]["particles"].value<long>().value()), estimated_cost(t)};
   };
   auto line = [](double n) { return 0.5e-6 + 0.5e-6 * (1.0 / std::sqrt(n) - 0.005) / 0.005; };
   {
@@ -327,11 +333,12 @@ TEST(Cli, CheckEstimatesBetweenTheCalibratedSizes) {
     // At dp = 2.5 mm (287,714 particles) the line reads 0.43 us, above the
     // floor; a calibration whose smaller size costs more than twice the
     // larger's would take a large run below it: half the larger's.
-    std::ofstream(cal) << R"({"date": "test", "cpu": "test", "particles": 10000, "rates": [
+    cal = calibration_file("calibration-sizes-floor", R"({"date": "test", "cpu": "test", "particles": 10000,
+      "rates": [
       {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 10000,
        "particle_steps_per_second": 1.0e6},
       {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 40000,
-       "particle_steps_per_second": 4.0e6}]})";
+       "particle_steps_per_second": 4.0e6}]})");
     const auto [n, c] = cost("--set particles.dp=0.0025");
     ASSERT_GT(n, 200000.0);
     EXPECT_NEAR(c, 0.125e-6, 1e-15);
