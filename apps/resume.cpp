@@ -76,8 +76,7 @@ void match_resume_point(Scene& sc, Config& cfg, const ResumePoint& rp, const std
     const auto& par = m.at("parameters");
     if (par.contains("scheme") && par.at("scheme").contains("pair_precision"))
       then = par.at("scheme").at("pair_precision").get<std::string>();
-    for (const auto& c : Choices<PairPrecision>::list)
-      if (then == c.name) sc.scheme.pair_precision = c.value;
+    if (const auto p = choice_named<PairPrecision>(then)) sc.scheme.pair_precision = *p;
   }
   const double end0 = m.at("time_end").get<double>();
   const auto& iv = m.at("intervals");

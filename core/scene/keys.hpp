@@ -55,6 +55,14 @@ const char* name_of(E e) {
   return "?";
 }
 
+/// The choice a scene-file name names, nullopt for none.
+template <class E>
+std::optional<E> choice_named(std::string_view name) {
+  for (const auto& c : Choices<E>::list)
+    if (name == c.name) return c.value;
+  return std::nullopt;
+}
+
 /// Marks a key without a default.
 struct RequiredTag {};
 inline constexpr RequiredTag required{};
@@ -199,8 +207,7 @@ Key<S> choice(std::string name, E S::*m, std::type_identity_t<Default<E, S>> def
   k.read = [=](Section& s, S& p) {
     const auto d = def.resolve(p, p.*m);
     const std::string v = s.text(name, d ? std::optional<std::string>(name_of(*d)) : std::nullopt, names);
-    for (const auto& c : Choices<E>::list)
-      if (v == c.name) p.*m = c.value;
+    if (const auto e = choice_named<E>(v)) p.*m = *e;
   };
   k.value = [m](const S& p) { return Value(std::string(name_of(p.*m))); };
   return k;
