@@ -274,6 +274,11 @@ PROBLEMS = {
                                                  "particles.dp=0.0077777", "fluid.c0=8"]) for h in (2.0, 2.5)],
             "fine": [("delta-plus c0=8 h=2.5dp H/dp=10", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
                                                           "particles.dp=0.004", "fluid.c0=8"])],
+            # The reef tank's scheme as it runs there (delta-plus's defaults:
+            # the leap-frog, Antuono's diffusion, pairs in single precision;
+            # h = 2 dp) at H/dp = 10, c0 = 8 as "fine" (8.3e9 particle-steps).
+            "fine-h2": [("delta-plus c0=8 h=2.0dp H/dp=10", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
+                                                             "particles.dp=0.004", "fluid.c0=8"])],
             # particles.mass = "initial-density", with shifting's surface
             # threshold at 0.99 and as it is, at the scene's c0 = 12, H/dp = 5.1.
             "mass": [("delta-plus mass=initial-density lambda=0.99", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
