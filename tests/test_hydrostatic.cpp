@@ -157,7 +157,7 @@ TEST(Hydrostatic, InitialDensityMassBalancesTheCompressedColumn) {
     for (std::size_t i = 0; i < ps.owned(); ++i) {
       const Vec2 r = start.at(ps.id()[i]);
       if (r.x() < s || r.x() > L - s || r.y() < s || r.y() > H - s) continue;
-      ratio += ps.acc(1)[i] / (g * g * (H - r.y()) / c2);
+      ratio += ps.value(ParticleSet<2>::kAcc + 1, i) / (g * g * (H - r.y()) / c2);
       ++n;
     }
     ASSERT_GT(n, 100);

@@ -2,6 +2,8 @@
 // OpenMP) against the plain all-pairs reference loop, for both schemes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "sim_support.hpp"
@@ -73,7 +75,8 @@ TEST(Simulation, LeapFrogFusedPassGivesTheForcePassAccelerations) {
     sim.step();
     std::map<std::uint64_t, std::array<double, 3>> out;
     const auto& ps = sim.state().particles;
-    for (std::size_t i = 0; i < ps.owned(); ++i) out[ps.id()[i]] = {ps.acc(0)[i], ps.acc(1)[i], ps.rho()[i]};
+    for (std::size_t i = 0; i < ps.owned(); ++i)
+      out[ps.id()[i]] = {ps.value(ParticleSet<2>::kAcc, i), ps.value(ParticleSet<2>::kAcc + 1, i), ps.rho()[i]};
     return out;
   };
   const auto lf = first_step("leap-frog"), se = first_step("symplectic-euler");
@@ -141,7 +144,7 @@ TEST(Simulation, LeapFrogAntuonoDiffusionVanishesOnHydrostatics) {
     const auto& ps = sim.state().particles;
     for (std::size_t i = 0; i < ps.owned(); ++i) {
       const double x = ps.x(0)[i], y = ps.x(1)[i];
-      if (x > s && x < L - s && y > H - s) out[ps.id()[i]] = ps.drho()[i];
+      if (x > s && x < L - s && y > H - s) out[ps.id()[i]] = ps.value(ParticleSet<2>::kDrho, i);
     }
     return out;
   };
@@ -203,4 +206,111 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
                 1.0);
   EXPECT_LT(improved, delta_plus);
   EXPECT_LT(delta_plus, corrected);
+}
+
+// Single-precision pairs hold the step's rates and shift in float: five
+// columns of 4 bytes instead of 8 (the acceleration, the density rate, the
+// shift), the other fourteen of delta-plus on the leap-frog in double.
+TEST(Simulation, SinglePrecisionHoldsTheRatesAndTheShiftInFloat) {
+  auto bytes = [](const std::string& precision) {
+    const Scene sc = builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus",
+                                           "scheme.integrator=leap-frog", "scheme.pair_precision=" + precision});
+    SerialDomain dom;
+    Simulation sim(sc, dom, Threading::serial);
+    sim.step();
+    const auto& ps = sim.state().particles;
+    EXPECT_EQ(ps.narrow_rates(), precision == "single");
+    EXPECT_EQ(ps.columns_in_use(), 19);
+    return ps.column_bytes();
+  };
+  EXPECT_EQ(bytes("double"), 19u * 8u);
+  EXPECT_EQ(bytes("single"), 14u * 8u + 5u * 4u);
+}
+
+// The permutation borrows a step-local column of doubles as its scratch;
+// with every step-local column in float it has one of its own. Either way
+// every carried column and the id follow the particles, and the float
+// columns store the rounded value they report.
+TEST(Simulation, PermutationKeepsTheStateWhateverItsScratch) {
+  using PS = ParticleSet<2>;
+  for (const bool regularisation : {true, false}) {
+    PS ps;
+    ColumnUse use;
+    use.scratch = false;
+    use.correction = false;
+    use.regularisation = regularisation;  // the gradient and the shift: the only double scratch left
+    use.narrow_rates = true;
+    ps.use_columns(use);
+    const std::size_t n = 37;
+    ps.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      ps.id()[i] = 1000 + i;
+      for (int c = 0; c < PS::kNumCarried; ++c) ps.col(c)[i] = 100.0 * c + static_cast<double>(i);
+    }
+    EXPECT_EQ(ps.column_bytes(), (regularisation ? 12u * 8u + 2u * 8u + 5u * 4u : 12u * 8u + 3u * 4u + 8u));
+    std::vector<std::uint32_t> perm(n);
+    for (std::size_t i = 0; i < n; ++i) perm[i] = static_cast<std::uint32_t>((i * 11 + 5) % n);
+    ps.permute(perm);
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(ps.id()[i], 1000 + perm[i]);
+      for (int c = 0; c < PS::kNumCarried; ++c) ASSERT_EQ(ps.col(c)[i], 100.0 * c + perm[i]) << "column " << c;
+    }
+    const RateColumn ax = ps.rate(PS::kAcc);
+    const double stored = ax.set(3, 0.1);
+    EXPECT_EQ(stored, static_cast<double>(0.1f));
+    EXPECT_EQ(ps.value(PS::kAcc, 3), stored);
+  }
+}
+
+// Two steps of delta-plus on the leap-frog in single precision against the
+// same steps in double: the rates, read through their float columns, within
+// the single-precision pair loop's rounding, so that a rate stored in the
+// wrong place, not stored, or read as the wrong type (each an error of the
+// rate's own size) fails.
+// - Acceleration: test_pair_loop_single bounds |single - double| by 1e-4 of
+//   the sum of the shares' magnitudes; about 30 shares of the pressure
+//   gradient, each of the order of g, make that 1e-4 * 30 g = 0.03 m/s^2
+//   (measured: 1.6e-4).
+// - Density rate: the diffusion's share takes rho_b - rho_a, whose float
+//   inputs round by up to ulp(rho0) = 2^-14 kg/m^3 together; its share
+//   delta h c0 2 (rho_b - rho_a) / r |grad W| V_b, summed with
+//   sum V_b |grad W| r = d = 2 and r of the order of h, errs by up to
+//   4 delta c0 ulp(rho0) / h (0.042 kg/m^3/s here; measured: 0.029).
+// - Shift: a sum that nearly cancels in the bulk, so only its storage is
+//   held: within 1e-2 of the largest shift (measured: 6e-5 of it).
+TEST(Simulation, SinglePrecisionRatesWithinFloatRoundingOfDouble) {
+  const std::vector<std::string> sets{"particles.dp=0.0146", "scheme.name=delta-plus", "scheme.integrator=leap-frog"};
+  auto rates = [&](const std::string& precision) {
+    std::vector<std::string> all = sets;
+    all.push_back("scheme.pair_precision=" + precision);
+    SerialDomain dom;
+    Simulation sim(builtin("dam-break", all), dom, Threading::serial);
+    sim.step();
+    sim.step();
+    std::map<std::uint64_t, std::array<double, 5>> out;
+    const auto& ps = sim.state().particles;
+    using PS = ParticleSet<2>;
+    for (std::size_t i = 0; i < ps.owned(); ++i)
+      out[ps.id()[i]] = {ps.value(PS::kAcc, i), ps.value(PS::kAcc + 1, i), ps.value(PS::kDrho, i),
+                         ps.value(PS::kShift, i), ps.value(PS::kShift + 1, i)};
+    return out;
+  };
+  const auto single = rates("single"), dbl = rates("double");
+  ASSERT_EQ(single.size(), dbl.size());
+  const Scene sc = builtin("dam-break", sets);
+  const double ulp = std::ldexp(1.0, -14);  // float's spacing at 1000
+  ASSERT_EQ(std::nextafter(static_cast<float>(sc.fluid.rho0), 2000.0f) - static_cast<float>(sc.fluid.rho0), ulp);
+  const double acc_tol = 1e-4 * 30.0 * sc.fluid.g;
+  const double drho_tol = 4.0 * sc.scheme.diffusion_delta * sc.fluid.c0 * ulp / sc.h();
+  double shift_max = 0.0;
+  for (const auto& [id, r] : dbl) shift_max = std::max({shift_max, std::abs(r[3]), std::abs(r[4])});
+  ASSERT_GT(shift_max, 0.0);
+  for (const auto& [id, s] : single) {
+    const auto& d = dbl.at(id);
+    EXPECT_NEAR(s[0], d[0], acc_tol) << id;
+    EXPECT_NEAR(s[1], d[1], acc_tol) << id;
+    EXPECT_NEAR(s[2], d[2], drho_tol) << id;
+    EXPECT_NEAR(s[3], d[3], 1e-2 * shift_max) << id;
+    EXPECT_NEAR(s[4], d[4], 1e-2 * shift_max) << id;
+  }
 }

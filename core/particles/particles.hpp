@@ -20,6 +20,14 @@
 /// A scheme allocates only the columns it uses (use_columns()): the others
 /// stay empty, and their spans are empty too, so a pass must not touch them.
 ///
+/// With single-precision pairs the step's rates and shift (acceleration,
+/// density rate, particle shift) are held in float (ColumnUse::narrow_rates,
+/// 4 bytes a particle instead of 8 for each of five columns): the pair sums
+/// they come from are float shares, so the rounding adds about 6e-8 of each
+/// rate to the shares' 1e-6. Code that runs in both precisions reads and
+/// writes them through rate() or with_rate_type(); acc(), drho() and
+/// shift() are the double columns alone.
+///
 /// Owned and halo particles: indices [0, owned()) are the particles this
 /// process integrates; [owned(), size()) are read-only copies of neighbours'
 /// particles (empty in a single-process run).
@@ -30,6 +38,7 @@
 #include <cstdint>
 #include <cstring>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "core/particles/threading.hpp"
@@ -43,6 +52,30 @@ struct ColumnUse {
   bool scratch = true;          // kWork: the Shepard filter's scratch
   bool regularisation = true;   // the density gradient and the shift (particle regularisation)
   bool correction = true;       // the corrected-gradient matrix (the gradient correction)
+  bool narrow_rates = false;    // the rates and the shift in float (single-precision pairs)
+};
+
+/// One step-local column in double or in float (ParticleSet::rate): read as
+/// double, written rounded to the column's type. A branch an access, for
+/// the per-particle stores of the pair passes; loops over every particle
+/// take the column's own type (ParticleSet::with_rate_type).
+class RateColumn {
+ public:
+  RateColumn(double* d, float* f) : d_(d), f_(f) {}
+  /// Store v (rounded to float in a float column); returns what is stored.
+  double set(std::size_t i, double v) const {
+    if (f_) {
+      f_[i] = static_cast<float>(v);
+      return static_cast<double>(f_[i]);
+    }
+    d_[i] = v;
+    return v;
+  }
+  double operator[](std::size_t i) const { return f_ ? static_cast<double>(f_[i]) : d_[i]; }
+
+ private:
+  double* d_;
+  float* f_;
 };
 
 template <int D>
@@ -81,33 +114,65 @@ class ParticleSet {
     set(kWork, kWork + 1, use.scratch);
     set(kGradRho, kShift + D, use.regularisation);
     set(kCorr, kNumColumns, use.correction);
+    narrow_ = use.narrow_rates;
     for (int c = 0; c < kNumColumns; ++c) {
-      if (in_use_[c]) {
+      const bool as_double = in_use_[c] && !narrow(c), as_float = in_use_[c] && narrow(c);
+      if (as_double) {
         cols_[c].reserve(id_.capacity());
         cols_[c].resize(size(), 0.0);
       } else {
         std::vector<double>().swap(cols_[c]);
       }
+      if (as_float) {
+        fcols_[c].reserve(id_.capacity());
+        fcols_[c].resize(size(), 0.0f);
+      } else {
+        std::vector<float>().swap(fcols_[c]);
+      }
+    }
+    // The permutation's scratch: a step-local column of doubles, or one of
+    // its own when every step-local column in use is narrow.
+    scratch_ = -1;
+    for (int c = kNumCarried; c < kNumColumns && scratch_ < 0; ++c)
+      if (in_use_[c] && !narrow(c)) scratch_ = c;
+    if (scratch_ >= 0) {
+      std::vector<double>().swap(spare_);
+    } else {
+      spare_.reserve(id_.capacity());
+      spare_.resize(size(), 0.0);
     }
   }
   bool in_use(int c) const { return in_use_[c]; }
-  /// Columns of doubles allocated per particle slot.
+  /// Column c is held in float (the rates and the shift with narrow_rates).
+  bool narrow(int c) const { return narrow_ && ((c >= kAcc && c <= kDrho) || (c >= kShift && c < kShift + D)); }
+  bool narrow_rates() const { return narrow_; }
+  /// Columns allocated per particle slot, of doubles or of floats.
   int columns_in_use() const {
     int n = 0;
     for (bool u : in_use_) n += u ? 1 : 0;
     return n;
+  }
+  /// Bytes the columns take per particle slot (the permutation's own
+  /// scratch included when it has one).
+  std::size_t column_bytes() const {
+    std::size_t b = spare_.capacity() > 0 ? sizeof(double) : 0;
+    for (int c = 0; c < kNumColumns; ++c)
+      if (in_use_[c]) b += narrow(c) ? sizeof(float) : sizeof(double);
+    return b;
   }
 
   /// Reserve room for n particles (owned + halo); no allocation happens
   /// afterwards unless size() exceeds it.
   void reserve(std::size_t n) {
     for (int c = 0; c < kNumColumns; ++c)
-      if (in_use_[c]) cols_[c].reserve(n);
+      if (in_use_[c]) narrow(c) ? fcols_[c].reserve(n) : cols_[c].reserve(n);
+    if (scratch_ < 0) spare_.reserve(n);
     id_.reserve(n);
   }
   void resize(std::size_t n) {
     for (int c = 0; c < kNumColumns; ++c)
-      if (in_use_[c]) cols_[c].resize(n, 0.0);
+      if (in_use_[c]) narrow(c) ? fcols_[c].resize(n, 0.0f) : cols_[c].resize(n, 0.0);
+    if (scratch_ < 0) spare_.resize(n, 0.0);
     id_.resize(n, 0);
     if (owned_ > n) owned_ = n;
   }
@@ -119,10 +184,42 @@ class ParticleSet {
     owned_ = n;
   }
 
-  std::span<double> col(int c) { return cols_[c]; }
-  std::span<const double> col(int c) const { return cols_[c]; }
-  double* data(int c) { return cols_[c].data(); }
-  const double* data(int c) const { return cols_[c].data(); }
+  /// Column c of doubles (empty when c is narrow or not in use).
+  std::span<double> col(int c) {
+    assert(!narrow(c));
+    return cols_[c];
+  }
+  std::span<const double> col(int c) const {
+    assert(!narrow(c));
+    return cols_[c];
+  }
+  double* data(int c) { return col(c).data(); }
+  const double* data(int c) const { return col(c).data(); }
+  /// Column c in its type T (float where narrow(c), double otherwise).
+  template <class T>
+  std::span<T> col_as(int c) {
+    if constexpr (std::is_same_v<T, float>) {
+      assert(narrow(c));
+      return fcols_[c];
+    } else {
+      return col(c);
+    }
+  }
+  /// A rate or shift column in whichever type it has.
+  RateColumn rate(int c) {
+    return narrow(c) ? RateColumn(nullptr, fcols_[c].data()) : RateColumn(cols_[c].data(), nullptr);
+  }
+  /// Particle i's value of column c, as double whatever the column's type.
+  double value(int c, std::size_t i) const { return narrow(c) ? static_cast<double>(fcols_[c][i]) : cols_[c][i]; }
+  /// fn(T{}) with T the type of the rate and shift columns (float with
+  /// narrow_rates, double otherwise), for loops over every particle.
+  template <class Fn>
+  void with_rate_type(Fn&& fn) {
+    if (narrow_)
+      fn(float{});
+    else
+      fn(double{});
+  }
 
   std::span<double> x(int d) { return col(kX + d); }
   std::span<const double> x(int d) const { return col(kX + d); }
@@ -185,13 +282,13 @@ class ParticleSet {
 
   /// Reorder every carried column: new[i] = old[perm[i]]. perm must be a
   /// permutation of [0, size()). The step-local columns are left undefined:
-  /// the acceleration column serves as the scratch (a step derives it after
-  /// its sort), so the permutation allocates nothing and needs no buffer of
-  /// its own.
+  /// the first step-local column of doubles serves as the scratch (a step
+  /// derives it after its sort), so the permutation allocates nothing and,
+  /// unless every step-local column is narrow, needs no buffer of its own.
   void permute(std::span<const std::uint32_t> perm, Threading threading = Threading::serial) {
     assert(perm.size() == size());
     const long n = static_cast<long>(size());
-    auto& scratch = cols_[kAcc];
+    auto& scratch = scratch_ >= 0 ? cols_[scratch_] : spare_;
     for (int k = 0; k < kNumCarried; ++k) {
       if (!in_use_[k]) continue;
       auto& c = cols_[k];
@@ -209,7 +306,11 @@ class ParticleSet {
 
  private:
   std::array<std::vector<double>, kNumColumns> cols_;
+  std::array<std::vector<float>, kNumColumns> fcols_;  // the narrow columns
   std::array<bool, kNumColumns> in_use_ = make_all_in_use();
+  bool narrow_ = false;
+  int scratch_ = kAcc;         // the column permute() borrows, or -1: spare_
+  std::vector<double> spare_;  // the permutation's scratch when no step-local double column is in use
   static constexpr std::array<bool, kNumColumns> make_all_in_use() {
     std::array<bool, kNumColumns> a{};
     for (bool& u : a) u = true;

@@ -42,12 +42,12 @@ class ConventionalScheme final : public Scheme {
     PS& ps = ctx.state.particles;
     void rates() {
       ForceStore force(ctx);
-      auto drho = ps.drho();
+      const RateColumn drho = ps.rate(PS::kDrho);
       auto store = [&](std::size_t a, const Accumulator<D>& acc) {
         // The images see the fused pass's terms without the diffusion.
         const Accumulator<D> all = with_ghosts(ctx, scheme.kernel_, scheme.momentum_, a, acc);
         force(a, all);
-        drho[a] = all.drho;
+        drho.set(a, all.drho);
       };
       const auto& [pr, av, lv, co] = scheme.momentum_.terms;
       with_diffusion(

@@ -184,15 +184,16 @@ class ImprovedScheme final : public Scheme {
     void rates() {
       if (lagged() && first) prime_gradient();
       ForceStore force(ctx);
-      auto drho = ps.drho();
+      const RateColumn drho = ps.rate(PS::kDrho);
       const auto& [pr, av] = scheme.momentum_.terms;
       // The images take eq. (5) and continuity, not the diffusion (as the
       // symplectic passes and the conventional scheme's fused pass do).
       const TermList<D, PressureEnergyConsistent<D>, ArtificialViscosity<D>, Continuity<D>> imaged{{pr, av, {}}};
+      // Returns the acceleration as stored.
       auto rates_of = [&](std::size_t a, const Accumulator<D>& acc) {
         const Accumulator<D> all = with_ghosts(ctx, scheme.kernel_, imaged, a, acc);
-        force(a, all);
-        drho[a] = all.drho;
+        drho.set(a, all.drho);
+        return force(a, all);
       };
       if (!ctx.scene.scheme.regularises()) {
         with_diffusion(
@@ -202,11 +203,10 @@ class ImprovedScheme final : public Scheme {
       // The shift needs |v^{n+1/2}|, computed here as kick_half() will.
       const Regulariser<WendlandC2<D>> reg(ctx, scheme.kernel_);
       auto vx = first ? ps.v(0) : ps.v_half(0), vy = first ? ps.v(1) : ps.v_half(1);
-      auto ax = ps.acc(0), ay = ps.acc(1);
       const double k = first ? 0.5 * ctx.dt : ctx.dt;
       auto store = [&](std::size_t a, const Accumulator<D>& acc) {
-        rates_of(a, acc);
-        const double ux = vx[a] + k * ax[a], uy = vy[a] + k * ay[a];
+        const Vec2 acc_a = rates_of(a, acc);
+        const double ux = vx[a] + k * acc_a.x(), uy = vy[a] + k * acc_a.y();
         reg(a, acc, std::sqrt(ux * ux + uy * uy));
       };
       auto go = [&](const auto& terms) {

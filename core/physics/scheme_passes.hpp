@@ -161,12 +161,12 @@ template <class Kernel, class Terms>
 /// Store for force passes: acc = pair sum + gravity + wall layer (13).
 struct ForceStore {
   StepContext& ctx;
-  std::span<double> ax, ay;
+  RateColumn ax, ay;
   std::span<const double> x, y;
   explicit ForceStore(StepContext& c)
       : ctx(c),
-        ax(c.state.particles.acc(0)),
-        ay(c.state.particles.acc(1)),
+        ax(c.state.particles.rate(PS::kAcc)),
+        ay(c.state.particles.rate(PS::kAcc + 1)),
         x(c.state.particles.x(0)),
         y(c.state.particles.x(1)) {}
   Vec2 total(std::size_t a, const Accumulator<D>& acc) const {
@@ -191,10 +191,11 @@ struct ForceStore {
     }
     return f;
   }
-  void operator()(std::size_t a, const Accumulator<D>& acc) const {
+  /// Store particle a's acceleration; returns it as stored (rounded to
+  /// float when the rates are narrow).
+  Vec2 operator()(std::size_t a, const Accumulator<D>& acc) const {
     const Vec2 f = total(a, acc);
-    ax[a] = f.x();
-    ay[a] = f.y();
+    return {ax.set(a, f.x()), ay.set(a, f.y())};
   }
 };
 
@@ -250,7 +251,8 @@ struct Regulariser {
   StepContext& ctx;
   const Kernel& k;
   ShiftRule rule;
-  std::span<double> gx, gy, sx, sy;
+  std::span<double> gx, gy;
+  RateColumn sx, sy;
   std::span<const double> px, py;
   Regulariser(StepContext& c, const Kernel& kernel)
       : ctx(c),
@@ -260,8 +262,8 @@ struct Regulariser {
              c.scene.scheme.shifting_max_over_dp * c.scene.particles.dp},
         gx(c.state.particles.grad_rho(0)),
         gy(c.state.particles.grad_rho(1)),
-        sx(c.state.particles.shift(0)),
-        sy(c.state.particles.shift(1)),
+        sx(c.state.particles.rate(PS::kShift)),
+        sy(c.state.particles.rate(PS::kShift + 1)),
         px(c.state.particles.x(0)),
         py(c.state.particles.x(1)) {}
   /// acc: particle a's fluid sums of the terms with_shift_sums() appends
@@ -282,8 +284,8 @@ struct Regulariser {
       const Vec2 xa(px[a], py[a]);
       dr = ctx.walls.keep_off(xa, ctx.cells.cell_of(a), dr);
     }
-    sx[a] = dr.x();
-    sy[a] = dr.y();
+    sx.set(a, dr.x());
+    sy.set(a, dr.y());
   }
 };
 
@@ -321,10 +323,13 @@ inline void drift_by(StepContext& ctx, double dt, std::span<const double> ux, st
     });
     return;
   }
-  auto sx = ps.shift(0), sy = ps.shift(1);
-  for_owned(ctx, [&](std::size_t i) {
-    x[i] += dt * ux[i] + sx[i];
-    y[i] += dt * uy[i] + sy[i];
+  ps.with_rate_type([&](auto type) {
+    using T = decltype(type);
+    auto sx = ps.col_as<T>(PS::kShift), sy = ps.col_as<T>(PS::kShift + 1);
+    for_owned(ctx, [&](std::size_t i) {
+      x[i] += dt * ux[i] + static_cast<double>(sx[i]);
+      y[i] += dt * uy[i] + static_cast<double>(sy[i]);
+    });
   });
 }
 
@@ -343,12 +348,15 @@ struct LeapFrogSteps {
     });
   }
   void kick_half(double k) {
-    auto hx = ps.v_half(0), hy = ps.v_half(1), rhoh = ps.rho_half(), ax = ps.acc(0), ay = ps.acc(1);
-    auto drho = ps.drho();
-    for_owned(ctx, [&](std::size_t i) {
-      hx[i] += k * ax[i];
-      hy[i] += k * ay[i];
-      rhoh[i] += k * drho[i];
+    auto hx = ps.v_half(0), hy = ps.v_half(1), rhoh = ps.rho_half();
+    ps.with_rate_type([&](auto type) {
+      using T = decltype(type);
+      auto ax = ps.col_as<T>(PS::kAcc), ay = ps.col_as<T>(PS::kAcc + 1), drho = ps.col_as<T>(PS::kDrho);
+      for_owned(ctx, [&](std::size_t i) {
+        hx[i] += k * static_cast<double>(ax[i]);
+        hy[i] += k * static_cast<double>(ay[i]);
+        rhoh[i] += k * static_cast<double>(drho[i]);
+      });
     });
   }
   void drift_half(double dt) { drift_by(ctx, dt, ps.v_half(0), ps.v_half(1)); }
@@ -359,12 +367,16 @@ struct LeapFrogSteps {
   }
   /// v^{n+1} = v^{n+1/2} + h F^n, likewise rho; then the equation of state.
   void estimate(double h) {
-    auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1), ax = ps.acc(0), ay = ps.acc(1);
-    auto rho = ps.rho(), rhoh = ps.rho_half(), drho = ps.drho();
-    for_owned(ctx, [&](std::size_t i) {
-      vx[i] = hx[i] + h * ax[i];
-      vy[i] = hy[i] + h * ay[i];
-      rho[i] = rhoh[i] + h * drho[i];
+    auto vx = ps.v(0), vy = ps.v(1), hx = ps.v_half(0), hy = ps.v_half(1);
+    auto rho = ps.rho(), rhoh = ps.rho_half();
+    ps.with_rate_type([&](auto type) {
+      using T = decltype(type);
+      auto ax = ps.col_as<T>(PS::kAcc), ay = ps.col_as<T>(PS::kAcc + 1), drho = ps.col_as<T>(PS::kDrho);
+      for_owned(ctx, [&](std::size_t i) {
+        vx[i] = hx[i] + h * static_cast<double>(ax[i]);
+        vy[i] = hy[i] + h * static_cast<double>(ay[i]);
+        rho[i] = rhoh[i] + h * static_cast<double>(drho[i]);
+      });
     });
     equation_of_state(ctx);
   }

@@ -30,6 +30,7 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
   use.scratch = scene_.scheme.shepard_interval > 0;
   use.regularisation = scene_.scheme.regularises();
   use.correction = scene_.scheme.gradient_correction != GradientCorrection::none;
+  use.narrow_rates = scene_.scheme.pair_precision == PairPrecision::single;
   if (restored)
     state_ = std::move(*restored);
   else
@@ -303,8 +304,7 @@ namespace {
 // The columns, the id, and the cell sort's cell and permutation; a cell's
 // four indices (Morton ranks both ways, its owned and halo starts).
 std::size_t slot_bytes(const ParticleSet<2>& ps) {
-  return static_cast<std::size_t>(ps.columns_in_use()) * sizeof(double) + sizeof(std::uint64_t) +
-         2 * sizeof(std::uint32_t);
+  return ps.column_bytes() + sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t);
 }
 constexpr std::size_t kCellBytes = 4 * sizeof(std::uint32_t);
 }  // namespace
