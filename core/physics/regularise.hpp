@@ -61,7 +61,7 @@ struct Renormalised {
 };
 
 /// Smallest eigenvalue and inverse of the symmetric M = [[xx, xy], [xy, yy]].
-inline Renormalised renormalise(const double M[3]) {
+[[gnu::always_inline]] inline Renormalised renormalise(const double M[3]) {
   Renormalised r;
   const double a = M[0], b = M[1], c = M[2];
   const double half_diff = 0.5 * (a - c);
