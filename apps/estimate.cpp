@@ -204,6 +204,8 @@ std::optional<MeasuredLoss> measured_loss(const std::string& scheme, double h_ov
        "long flume, 10 wavelengths, c0 = 8 m/s (perf/accuracy/README.md)"},
       {"delta-plus+leap-frog+single", 2.0, 5.1, 0.0147, true,
        "long flume, 10 wavelengths, c0 = 8 m/s (perf/accuracy/README.md)"},
+      {"delta-plus+leap-frog+single", 2.0, 10.0, 0.0087, true,
+       "long flume, 10 wavelengths, c0 = 8 m/s (perf/accuracy/README.md)"},
       {"delta-plus", 2.5, 5.1, 0.0054, true, "long flume, 10 wavelengths, c0 = 12 m/s (perf/still-water.md)"},
       {"delta-plus", 2.0, 5.1, 0.0154, true, "long flume, 10 wavelengths, c0 = 8 m/s (perf/still-water.md)"},
       {"delta-plus", 2.0, 8.0, 0.041, false, "CI flume, 1 wavelength (perf/waves.md)"},

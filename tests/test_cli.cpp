@@ -181,12 +181,20 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
     EXPECT_EQ(t["estimate"]["measured_loss_is_upper_bound"].value<bool>(), false);
   }
   {
-    // At dp = 5 mm (H/dp = 12) no ten-wavelength flume lies within a factor
-    // of two; the one-wavelength CI flume at H/dp = 10 reads 2.6%, high with
-    // the paddle's near field. The coarser long flume (1.54% at 5.1) bounds
-    // the loss from above: still no warning.
+    // At dp = 5 mm (H/dp = 12) the ten-wavelength flume at H/dp = 10 (0.87%
+    // per wavelength) lies within a factor of two: its row, not a bound.
     auto [t, out] = estimate("--set particles.dp=0.005");
-    EXPECT_EQ(t["estimate"]["measured_at_wave_height_over_dp"].value<double>(), 5.1);
+    EXPECT_EQ(t["estimate"]["measured_at_wave_height_over_dp"].value<double>(), 10.0);
+    EXPECT_EQ(t["estimate"]["measured_loss_is_upper_bound"].value<bool>(), false);
+    EXPECT_EQ(out.find("of its height before the last gauge"), std::string::npos) << out;
+  }
+  {
+    // At the paper's dp = 2.5 mm (H/dp = 24) no ten-wavelength flume lies
+    // within a factor of two; the one-wavelength CI flume reads high with the
+    // paddle's near field. The coarser long flume (H/dp = 10) bounds the loss
+    // from above: still no warning.
+    auto [t, out] = estimate("--set particles.dp=0.0025");
+    EXPECT_EQ(t["estimate"]["measured_at_wave_height_over_dp"].value<double>(), 10.0);
     EXPECT_EQ(t["estimate"]["measured_loss_is_upper_bound"].value<bool>(), true);
     EXPECT_EQ(out.find("of its height before the last gauge"), std::string::npos) << out;
   }

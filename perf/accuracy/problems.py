@@ -279,6 +279,10 @@ PROBLEMS = {
             # h = 2 dp) at H/dp = 10, c0 = 8 as "fine" (8.3e9 particle-steps).
             "fine-h2": [("delta-plus c0=8 h=2.0dp H/dp=10", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
                                                              "particles.dp=0.004", "fluid.c0=8"])],
+            # The same at H/dp = 20 (385,000 particles, 6.6e10 particle-steps:
+            # about five hours on one core here).
+            "fine-h2-20": [("delta-plus c0=8 h=2.0dp H/dp=20", ["scheme.name=delta-plus", "particles.h_over_dp=2.0",
+                                                                "particles.dp=0.002", "fluid.c0=8"])],
             # particles.mass = "initial-density", with shifting's surface
             # threshold at 0.99 and as it is, at the scene's c0 = 12, H/dp = 5.1.
             "mass": [("delta-plus mass=initial-density lambda=0.99", ["scheme.name=delta-plus", "particles.h_over_dp=2.5",
