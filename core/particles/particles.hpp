@@ -55,10 +55,10 @@ struct ColumnUse {
   bool narrow_rates = false;    // the rates and the shift in float (single-precision pairs)
 };
 
-/// One step-local column in double or in float (ParticleSet::rate): read as
-/// double, written rounded to the column's type. A branch an access, for
-/// the per-particle stores of the pair passes; loops over every particle
-/// take the column's own type (ParticleSet::with_rate_type).
+/// One step-local column in double or in float (ParticleSet::rate), written
+/// rounded to the column's type. A branch a store, for the per-particle
+/// stores of the pair passes; loops over every particle take the column's
+/// own type (ParticleSet::with_rate_type), reads elsewhere value().
 class RateColumn {
  public:
   RateColumn(double* d, float* f) : d_(d), f_(f) {}
@@ -71,7 +71,6 @@ class RateColumn {
     d_[i] = v;
     return v;
   }
-  double operator[](std::size_t i) const { return f_ ? static_cast<double>(f_[i]) : d_[i]; }
 
  private:
   double* d_;
@@ -155,7 +154,7 @@ class ParticleSet {
   /// Bytes the columns take per particle slot (the permutation's own
   /// scratch included when it has one).
   std::size_t column_bytes() const {
-    std::size_t b = spare_.capacity() > 0 ? sizeof(double) : 0;
+    std::size_t b = scratch_ < 0 ? sizeof(double) : 0;
     for (int c = 0; c < kNumColumns; ++c)
       if (in_use_[c]) b += narrow(c) ? sizeof(float) : sizeof(double);
     return b;

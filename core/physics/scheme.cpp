@@ -94,11 +94,11 @@ class ImprovedScheme final : public Scheme {
         // sums as two passes). The shift needs |v^{n+1}|, computed here as
         // kick() will compute it.
         const Regulariser<WendlandC2<D>> reg(ctx, scheme.kernel_);
-        auto vx = ps.v(0), vy = ps.v(1), ax = ps.acc(0), ay = ps.acc(1);
+        auto vx = ps.v(0), vy = ps.v(1);
         const double dt = ctx.dt;
         auto store = [&](std::size_t a, const Accumulator<D>& acc) {
-          force(a, with_ghosts(ctx, scheme.kernel_, scheme.momentum_, a, acc));
-          const double ux = vx[a] + dt * ax[a], uy = vy[a] + dt * ay[a];
+          const Vec2 acc_a = force(a, with_ghosts(ctx, scheme.kernel_, scheme.momentum_, a, acc));
+          const double ux = vx[a] + dt * acc_a.x(), uy = vy[a] + dt * acc_a.y();
           reg(a, acc, std::sqrt(ux * ux + uy * uy));
         };
         with_shift_sums(ctx, scheme.kernel_, scheme.momentum_,
