@@ -31,7 +31,17 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(MPI REQUIRED COMPONENTS C)
 set(HDF5_PREFER_PARALLEL ON)
+# HDF5 linked from its static archive: Debian's shared libhdf5 depends on
+# libcurl for its S3 driver, which reefsph never opens, and loading curl's
+# chain (TLS, Kerberos, LDAP, SSH) costs every process 6 MB of resident
+# memory (a run of 925 particles peaks at 19.7 MB with the shared library,
+# 13.3 MB with the archive). From the archive only the objects reefsph
+# calls are linked, and --as-needed drops the shared libraries FindHDF5
+# lists for the parts left out. OFF for an HDF5 without a static archive.
+option(REEFSPH_STATIC_HDF5 "Link HDF5 from its static archive (6 MB less resident memory a process)" ON)
+set(HDF5_USE_STATIC_LIBRARIES ${REEFSPH_STATIC_HDF5})
 find_package(HDF5 REQUIRED COMPONENTS C)
+add_link_options(LINKER:--as-needed)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(CLI11 REQUIRED)

@@ -268,19 +268,20 @@ Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::js
   const double particle_steps = n * static_cast<double>(steps);
   add("steps", steps);
   add("particle_steps", particle_steps);
-  // Peak resident memory: a run's process before its particles (19 MB:
-  // libraries, MPI and HDF5; a run of ten particles peaks at 19.4), the
-  // particles' columns and the cells as one process touches them
+  // Peak resident memory: a run's process before its particles (13 MB:
+  // libraries, MPI and HDF5's archive; a run of 925 particles peaks at
+  // 13.3), the particles' columns and the cells as one process touches them
   // (Simulation::resident_bytes), the recorded pairs and wall images
   // (pair_and_image_bytes_per_particle), and 20 bytes per particle of
   // scratch (the walls' cell lists, the images' slots, buffers). Measured
-  // with /usr/bin/time (perf/speed.md, 2026-12-25, pairs in double), this
-  // model in brackets: at 287,714 particles delta-plus at h = 2 dp 80.5 MB
-  // (81.7), at 2.5 dp 82.6 (81.2), improved at 1.5 dp 75.9 (75.5),
-  // conventional at 1.5 dp 61.4 (61.7); at 1,151,621 delta-plus at 2 dp
-  // 268.0 (269.7), improved at 1.5 dp 245.6 (244.8).
+  // with /usr/bin/time (perf/speed.md, 2026-12-25, pairs in double, HDF5
+  // then a shared library and the process 6 MB larger), this model in
+  // brackets: at 287,714 particles delta-plus at h = 2 dp 80.5 MB (81.7),
+  // at 2.5 dp 82.6 (81.2), improved at 1.5 dp 75.9 (75.5), conventional at
+  // 1.5 dp 61.4 (61.7); at 1,151,621 delta-plus at 2 dp 268.0 (269.7),
+  // improved at 1.5 dp 245.6 (244.8).
   const double bytes =
-      19e6 + static_cast<double>(sim.resident_bytes()) + n * (20.0 + pair_and_image_bytes_per_particle(s));
+      13e6 + static_cast<double>(sim.resident_bytes()) + n * (20.0 + pair_and_image_bytes_per_particle(s));
   add("memory_bytes", static_cast<long>(bytes));
   add("threads", static_cast<long>(threads));
   const std::string scheme = rate_key(s);
