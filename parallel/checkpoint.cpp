@@ -135,8 +135,12 @@ void CheckpointWriter::write(const SimState& s, const std::string& local_meta, c
     {
       const H5Handle g = hold(H5Gcreate2(file.get(), "/particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                               "creating /particles");
+      // A float column (the lagged density gradient with single-precision
+      // pairs) as float; the reader converts it to double, exactly.
       for (int c = 0; c < PS::kNumCarried; ++c)
-        if (ps.in_use(c))
+        if (ps.in_use(c) && ps.narrow(c))
+          h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_FLOAT, ps.fcol(c).data(), n, 1, rows, transfer_.get());
+        else if (ps.in_use(c))
           h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_DOUBLE, ps.data(c), n, 1, rows, transfer_.get());
       h5::write_rows(g.get(), "id", H5T_NATIVE_UINT64, ps.id().data(), n, 1, rows, transfer_.get());
     }

@@ -30,8 +30,14 @@ void HaloPlan::gather(const ParticleSet<2>& ps, std::span<const int> fields, int
   const auto& ex = export_[side];
   buf.resize(ex.size() * nf);
   for (std::size_t f = 0; f < nf; ++f) {
-    const double* col = ps.data(fields[f]);
-    for (std::size_t k = 0; k < ex.size(); ++k) buf[k * nf + f] = col[ex[k]];
+    const int c = fields[f];
+    if (ps.narrow(c)) {  // widened, exactly
+      const float* col = ps.fcol(c).data();
+      for (std::size_t k = 0; k < ex.size(); ++k) buf[k * nf + f] = static_cast<double>(col[ex[k]]);
+    } else {
+      const double* col = ps.data(c);
+      for (std::size_t k = 0; k < ex.size(); ++k) buf[k * nf + f] = col[ex[k]];
+    }
   }
 }
 
@@ -39,7 +45,7 @@ void HaloPlan::scatter(ParticleSet<2>& ps, std::span<const int> fields, int side
   const std::size_t nf = fields.size();
   for (int q = 0; q < import_n_[side]; ++q) {
     const std::size_t pos = slot(side, q);
-    for (std::size_t f = 0; f < nf; ++f) ps.data(fields[f])[pos] = buf[static_cast<std::size_t>(q) * nf + f];
+    for (std::size_t f = 0; f < nf; ++f) ps.set_value(fields[f], pos, buf[static_cast<std::size_t>(q) * nf + f]);
   }
 }
 

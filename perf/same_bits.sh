@@ -13,6 +13,9 @@
 # Usage: perf/same_bits.sh OLD_BINARY NEW_BINARY [WORK_DIR]
 # SAME_BITS_DROPPED="checkpoint.h5:particles/ax ...": datasets a format
 # change dropped (or added), compared no further; every other must match.
+# SAME_BITS_FLOAT="checkpoint.h5:particles/grad_rho_x_lagged ...": datasets
+# one binary holds in float and the other in double, compared rounded to
+# float (every other must match as stored).
 # SAME_BITS_ADDED="scheme.pair_precision ...": scene keys the newer binary
 # added, left out of the checkpoint's recorded parameters (run at the value
 # that behaves as before).
@@ -71,6 +74,9 @@ for fn in files:
                         m.get("parameters", {}).get(section, {}).pop(key, None)
                     return m
                 x, y = json.dumps(strip(x), sort_keys=True), json.dumps(strip(y), sort_keys=True)
+            if f"{fn}:{k}" in os.environ.get("SAME_BITS_FLOAT", "").split():
+                import numpy
+                x, y = numpy.asarray(x, dtype=numpy.float32), numpy.asarray(y, dtype=numpy.float32)
             same = x.tobytes() == y.tobytes() if hasattr(x, "tobytes") else x == y
             if not same:
                 sys.exit(f"{name}: {fn}:{k} differs")
@@ -91,6 +97,8 @@ run reef-tank-improved 2 reef-tank scheme.name=improved particles.h_over_dp=1.5 
 run reef-tank-leap-frog 2 reef-tank scheme.integrator=leap-frog scheme.pair_precision=double settle.time=0.01 \
   time.end=0.03
 run reef-tank-single 2 reef-tank scheme.pair_precision=single settle.time=0.01 time.end=0.03
+run dam-break-single 1 dam-break scheme.name=delta-plus scheme.integrator=leap-frog scheme.pair_precision=single \
+  time.end=0.05
 run reef-tank-anti-clustering 1 reef-tank scheme.integrator=symplectic-euler scheme.shifting=delta-plus \
   settle.time=0.01 time.end=0.03
 run reef-tank-leap-frog-anti-clustering 1 reef-tank scheme.integrator=leap-frog scheme.shifting=delta-plus \

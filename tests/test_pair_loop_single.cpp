@@ -220,17 +220,24 @@ TEST(PairLoopSingle, ThreadCountChangesNoBit) {
             single(ps, cl, k, delta_plus_terms(), Threading::openmp));
 }
 
-TEST(PairLoopSingle, CrowdedStencilRunsTheDoubleLoop) {
-  // 120 x 80 particles 2.5 mm apart under cells of 2h = 4 cm: 256 a cell,
-  // 2,304 a full stencil, past the staging's 1,024. Those cells take the
-  // double loop, whose sums are the reference's to double rounding (1e-13
-  // of a sum's shares here; 1e-9 of the sum plus 1 is far from both that and
-  // a float sum's 1e-6).
+namespace {
+// 120 x 80 particles 2.5 mm apart under cells of 2h = 4 cm: 256 a cell,
+// 2,304 a full stencil, past the staging's 1,024.
+ParticleSet<2> crowded_cloud() {
   ParticleSet<2> ps = cloud(7, 0, 120, 80);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     ps.x(0)[i] = 7.0 + (ps.x(0)[i] - 7.0) / 4.0;
     ps.x(1)[i] /= 4.0;
   }
+  return ps;
+}
+}  // namespace
+
+TEST(PairLoopSingle, CrowdedStencilRunsTheDoubleLoop) {
+  // Crowded cells take the double loop, whose sums are the reference's to
+  // double rounding (1e-13 of a sum's shares here; 1e-9 of the sum plus 1 is
+  // far from both that and a float sum's 1e-6).
+  ParticleSet<2> ps = crowded_cloud();
   const CellList<2> cl = cells_for(ps);
   const WendlandC2<2> k{kH};
   const auto terms = delta_plus_terms();
@@ -244,4 +251,34 @@ TEST(PairLoopSingle, CrowdedStencilRunsTheDoubleLoop) {
   for (auto a = cl.begin(busiest); a < cl.end(busiest); ++a)
     for (int c = 0; c < kFields; ++c)
       ASSERT_NEAR(got[a][c], ref[a][c], 1e-9 * (std::abs(ref[a][c]) + 1.0)) << kNames[c] << " of particle " << a;
+}
+
+// Density gradients held in float columns (ColumnUse::narrow_gradients, as
+// single-precision runs hold them) give the sums of the same gradients held
+// in double, rounded to float, bit for bit: the staging rounds the double
+// ones to the same floats, and a crowded cell's double loop reads the float
+// columns (a gradient read from the wrong column or particle, or not at all,
+// moves the density rate by its whole diffusion share).
+TEST(PairLoopSingle, FloatGradientColumnsGiveTheSumsOfTheirValuesInDouble) {
+  using PS = ParticleSet<2>;
+  for (const bool crowded : {false, true}) {
+    PS dbl = crowded ? crowded_cloud() : cloud(8, 60);
+    for (std::size_t i = 0; i < dbl.size(); ++i)
+      for (int d = 0; d < 2; ++d) dbl.grad_rho(d)[i] = static_cast<float>(dbl.grad_rho(d)[i]);
+    PS nar = dbl;
+    ColumnUse use;
+    use.narrow_gradients = true;
+    nar.use_columns(use);  // the gradients kept, converted
+    ASSERT_TRUE(nar.narrow(PS::kGradRho) && nar.narrow(PS::kGradLag + 1));
+    for (std::size_t i = 0; i < dbl.size(); ++i) ASSERT_EQ(nar.value(PS::kGradRho + 1, i), dbl.grad_rho(1)[i]);
+    const CellList<2> cd = cells_for(dbl), cn = cells_for(nar);
+    const WendlandC2<2> k{kH};
+    const Rows got = single(nar, cn, k, delta_plus_terms(), Threading::serial);
+    EXPECT_EQ(got, single(dbl, cd, k, delta_plus_terms(), Threading::serial)) << (crowded ? "crowded" : "staged");
+    // The diffusion's share is there to be lost: without the gradients the
+    // sums differ.
+    for (std::size_t i = 0; i < dbl.size(); ++i)
+      for (int d = 0; d < 2; ++d) dbl.grad_rho(d)[i] = 0.0;
+    EXPECT_NE(got, single(dbl, cd, k, delta_plus_terms(), Threading::serial));
+  }
 }

@@ -182,7 +182,8 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
     const bool lagged = leap_frog && sc.scheme.density_diffusion == DiffusionKind::antuono;
     EXPECT_EQ(ps.packed_width(), (leap_frog ? 11 : 8) + (lagged ? 2 : 0));  // carried columns and the id
     EXPECT_EQ(ps.work().size(), sc.scheme.shepard_interval > 0 ? ps.size() : 0u);
-    EXPECT_EQ(ps.grad_rho(0).size(), sc.scheme.regularises() ? ps.size() : 0u);
+    const std::size_t gradients = ps.narrow(PS::kGradRho) ? ps.fcol(PS::kGradRho).size() : ps.grad_rho(0).size();
+    EXPECT_EQ(gradients, sc.scheme.regularises() ? ps.size() : 0u);
     EXPECT_EQ(ps.corr(0).size(), sc.scheme.gradient_correction != GradientCorrection::none ? ps.size() : 0u);
     bytes = sim.memory_bytes();
     return ps.columns_in_use();
@@ -208,53 +209,85 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
   EXPECT_LT(delta_plus, corrected);
 }
 
-// Single-precision pairs hold the step's rates and shift in float: five
-// columns of 4 bytes instead of 8 (the acceleration, the density rate, the
-// shift), the other fourteen of delta-plus on the leap-frog in double.
-TEST(Simulation, SinglePrecisionHoldsTheRatesAndTheShiftInFloat) {
-  auto bytes = [](const std::string& precision) {
-    const Scene sc = builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus",
-                                           "scheme.integrator=leap-frog", "scheme.pair_precision=" + precision});
+// Single-precision pairs hold the step's rates, shift and density gradients
+// in float: nine columns of 4 bytes instead of 8 (the acceleration, the
+// density rate, the shift, this step's and the step before's gradient), the
+// other ten of delta-plus on the leap-frog in double; on the reference loop
+// (double arithmetic throughout) the gradients stay double.
+TEST(Simulation, SinglePrecisionHoldsTheRatesTheShiftAndTheGradientsInFloat) {
+  auto bytes = [](const std::string& precision, const std::string& loop = "cells") {
+    const Scene sc =
+        builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus", "scheme.integrator=leap-frog",
+                              "scheme.pair_precision=" + precision, "run.loop=" + loop});
     SerialDomain dom;
     Simulation sim(sc, dom, Threading::serial);
     sim.step();
     const auto& ps = sim.state().particles;
     EXPECT_EQ(ps.narrow_rates(), precision == "single");
+    EXPECT_EQ(ps.narrow_gradients(), precision == "single" && loop == "cells");
     EXPECT_EQ(ps.columns_in_use(), 19);
     return ps.column_bytes();
   };
   EXPECT_EQ(bytes("double"), 19u * 8u);
-  EXPECT_EQ(bytes("single"), 14u * 8u + 5u * 4u);
+  EXPECT_EQ(bytes("single"), 10u * 8u + 9u * 4u);
+  EXPECT_EQ(bytes("single", "reference"), 14u * 8u + 5u * 4u);
 }
 
 // The permutation borrows a step-local column of doubles as its scratch;
-// with every step-local column in float it has one of its own. Either way
-// every carried column and the id follow the particles, and the float
-// columns store the rounded value they report.
+// with every step-local column in float it permutes in place, a cycle at a
+// time, as it does the float carried columns. Either way every carried
+// column and the id follow the particles (through a permutation of one long
+// cycle and one of fixed points and short cycles, on one thread and on
+// several), and the float columns store the rounded value they report.
 TEST(Simulation, PermutationKeepsTheStateWhateverItsScratch) {
   using PS = ParticleSet<2>;
-  for (const bool regularisation : {true, false}) {
+  struct Case {
+    bool regularisation, narrow_gradients;
+    std::size_t bytes;
+  };
+  // 12 carried columns; step-local: the acceleration and the density rate
+  // (float), with regularisation the gradient and the shift (4).
+  const Case cases[] = {{true, false, 12 * 8 + 2 * 8 + 5 * 4},  // the gradient: a double scratch
+                        {false, false, 12 * 8 + 3 * 4},         // in place
+                        {true, true, 10 * 8 + 9 * 4}};          // in place, two carried columns float
+  const std::size_t n = 211;
+  std::vector<std::uint32_t> affine(n), local(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    affine[i] = static_cast<std::uint32_t>((i * 11 + 5) % n);  // 11 and 211 coprime: one cycle
+    local[i] = static_cast<std::uint32_t>(i % 5 == 0 ? i : i % 5 == 1 ? i + 1 : i % 5 == 2 ? i - 1 : i);
+  }
+  local[n - 1] = static_cast<std::uint32_t>(n - 1);
+  for (const Case& k : cases)
+    for (const auto* perm : {&affine, &local})
+      for (const Threading th : {Threading::serial, Threading::openmp}) {
+        PS ps;
+        ColumnUse use;
+        use.scratch = false;
+        use.correction = false;
+        use.regularisation = k.regularisation;
+        use.narrow_rates = true;
+        use.narrow_gradients = k.narrow_gradients;
+        ps.use_columns(use);
+        ps.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          ps.id()[i] = 1000 + i;
+          for (int c = 0; c < PS::kNumCarried; ++c) ps.set_value(c, i, 1000.0 * c + static_cast<double>(i));
+        }
+        EXPECT_EQ(ps.narrow(PS::kGradLag), k.narrow_gradients);
+        EXPECT_EQ(ps.column_bytes(), k.bytes);
+        ps.permute(*perm, th);
+        for (std::size_t i = 0; i < n; ++i) {
+          ASSERT_EQ(ps.id()[i], 1000 + (*perm)[i]);
+          for (int c = 0; c < PS::kNumCarried; ++c)
+            ASSERT_EQ(ps.value(c, i), 1000.0 * c + (*perm)[i]) << "column " << c;
+        }
+      }
+  {
     PS ps;
     ColumnUse use;
-    use.scratch = false;
-    use.correction = false;
-    use.regularisation = regularisation;  // the gradient and the shift: the only double scratch left
     use.narrow_rates = true;
     ps.use_columns(use);
-    const std::size_t n = 37;
-    ps.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      ps.id()[i] = 1000 + i;
-      for (int c = 0; c < PS::kNumCarried; ++c) ps.col(c)[i] = 100.0 * c + static_cast<double>(i);
-    }
-    EXPECT_EQ(ps.column_bytes(), (regularisation ? 12u * 8u + 2u * 8u + 5u * 4u : 12u * 8u + 3u * 4u + 8u));
-    std::vector<std::uint32_t> perm(n);
-    for (std::size_t i = 0; i < n; ++i) perm[i] = static_cast<std::uint32_t>((i * 11 + 5) % n);
-    ps.permute(perm);
-    for (std::size_t i = 0; i < n; ++i) {
-      EXPECT_EQ(ps.id()[i], 1000 + perm[i]);
-      for (int c = 0; c < PS::kNumCarried; ++c) ASSERT_EQ(ps.col(c)[i], 100.0 * c + perm[i]) << "column " << c;
-    }
+    ps.resize(8);
     const RateColumn ax = ps.rate(PS::kAcc);
     const double stored = ax.set(3, 0.1);
     EXPECT_EQ(stored, static_cast<double>(0.1f));

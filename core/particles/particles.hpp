@@ -24,9 +24,13 @@
 /// density rate, particle shift) are held in float (ColumnUse::narrow_rates,
 /// 4 bytes a particle instead of 8 for each of five columns): the pair sums
 /// they come from are float shares, so the rounding adds about 6e-8 of each
-/// rate to the shares' 1e-6. Code that runs in both precisions reads and
-/// writes them through rate() or with_rate_type(); acc(), drho() and
-/// shift() are the double columns alone.
+/// rate to the shares' 1e-6. The density gradients, this step's and the
+/// step before's, are float too (ColumnUse::narrow_gradients): the
+/// single-precision loop reads them rounded to float, so storing them
+/// rounded changes no result. Code that runs in both precisions writes them
+/// through rate(), loops over every particle with_rate_type(), and reads
+/// them with value(); acc(), drho(), shift() and grad_rho() are the double
+/// columns alone.
 ///
 /// Owned and halo particles: indices [0, owned()) are the particles this
 /// process integrates; [owned(), size()) are read-only copies of neighbours'
@@ -34,6 +38,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cassert>
 #include <cstdint>
 #include <cstring>
@@ -47,15 +52,16 @@ namespace reefsph {
 
 /// Which of the optional columns a scheme uses (ParticleSet::use_columns).
 struct ColumnUse {
-  bool half_step = true;        // the leap-frog's half-step velocity and density (carried)
-  bool lagged_gradient = true;  // the leap-frog's density gradient of the step before (carried)
-  bool scratch = true;          // kWork: the Shepard filter's scratch
-  bool regularisation = true;   // the density gradient and the shift (particle regularisation)
-  bool correction = true;       // the corrected-gradient matrix (the gradient correction)
-  bool narrow_rates = false;    // the rates and the shift in float (single-precision pairs)
+  bool half_step = true;          // the leap-frog's half-step velocity and density (carried)
+  bool lagged_gradient = true;    // the leap-frog's density gradient of the step before (carried)
+  bool scratch = true;            // kWork: the Shepard filter's scratch
+  bool regularisation = true;     // the density gradient and the shift (particle regularisation)
+  bool correction = true;         // the corrected-gradient matrix (the gradient correction)
+  bool narrow_rates = false;      // the rates and the shift in float (single-precision pairs)
+  bool narrow_gradients = false;  // the density gradients in float (single-precision pairs on the cell lists)
 };
 
-/// One step-local column in double or in float (ParticleSet::rate), written
+/// One column in double or in float (ParticleSet::rate), written
 /// rounded to the column's type. A branch a store, for the per-particle
 /// stores of the pair passes; loops over every particle take the column's
 /// own type (ParticleSet::with_rate_type), reads elsewhere value().
@@ -105,6 +111,9 @@ class ParticleSet {
   /// sized to size(), its new entries zero. Every column is in use until
   /// this is called.
   void use_columns(const ColumnUse& use) {
+    const auto was_in_use = in_use_;
+    std::array<bool, kNumColumns> was_narrow{};
+    for (int c = 0; c < kNumColumns; ++c) was_narrow[c] = narrow(c);
     auto set = [&](int first, int last, bool u) {
       for (int c = first; c < last; ++c) in_use_[c] = u;
     };
@@ -114,12 +123,21 @@ class ParticleSet {
     set(kGradRho, kShift + D, use.regularisation);
     set(kCorr, kNumColumns, use.correction);
     narrow_ = use.narrow_rates;
+    narrow_grad_ = use.narrow_gradients;
     for (int c = 0; c < kNumColumns; ++c) {
       const bool as_double = in_use_[c] && !narrow(c), as_float = in_use_[c] && narrow(c);
+      // A column kept in use keeps its values, converted when its type
+      // changes (a checkpoint's lagged gradient, read as double).
+      const bool kept = was_in_use[c] && in_use_[c];
       if (as_double) {
+        if (kept && was_narrow[c]) cols_[c].assign(fcols_[c].begin(), fcols_[c].end());
         cols_[c].reserve(id_.capacity());
         cols_[c].resize(size(), 0.0);
       } else {
+        if (kept && !was_narrow[c]) {
+          fcols_[c].resize(cols_[c].size());
+          for (std::size_t i = 0; i < cols_[c].size(); ++i) fcols_[c][i] = static_cast<float>(cols_[c][i]);
+        }
         std::vector<double>().swap(cols_[c]);
       }
       if (as_float) {
@@ -129,32 +147,38 @@ class ParticleSet {
         std::vector<float>().swap(fcols_[c]);
       }
     }
-    // The permutation's scratch: a step-local column of doubles, or one of
-    // its own when every step-local column in use is narrow.
+    // The permutation's scratch: a step-local column of doubles, or none,
+    // and then the carried columns are permuted in place.
     scratch_ = -1;
     for (int c = kNumCarried; c < kNumColumns && scratch_ < 0; ++c)
       if (in_use_[c] && !narrow(c)) scratch_ = c;
-    if (scratch_ >= 0) {
-      std::vector<double>().swap(spare_);
+    if (scratch_ < 0) {
+      cycle_start_.reserve(bitmap_words(id_.capacity()));
+      visited_.reserve(bitmap_words(id_.capacity()));
     } else {
-      spare_.reserve(id_.capacity());
-      spare_.resize(size(), 0.0);
+      std::vector<std::uint64_t>().swap(cycle_start_);
+      std::vector<std::uint64_t>().swap(visited_);
     }
   }
   bool in_use(int c) const { return in_use_[c]; }
-  /// Column c is held in float (the rates and the shift with narrow_rates).
-  bool narrow(int c) const { return narrow_ && ((c >= kAcc && c <= kDrho) || (c >= kShift && c < kShift + D)); }
+  /// Column c is held in float (the rates and the shift with narrow_rates,
+  /// the density gradients with narrow_gradients).
+  bool narrow(int c) const {
+    return (narrow_ && ((c >= kAcc && c <= kDrho) || (c >= kShift && c < kShift + D))) ||
+           (narrow_grad_ && ((c >= kGradLag && c < kGradLag + D) || (c >= kGradRho && c < kGradRho + D)));
+  }
   bool narrow_rates() const { return narrow_; }
+  bool narrow_gradients() const { return narrow_grad_; }
   /// Columns allocated per particle slot, of doubles or of floats.
   int columns_in_use() const {
     int n = 0;
     for (bool u : in_use_) n += u ? 1 : 0;
     return n;
   }
-  /// Bytes the columns take per particle slot (the permutation's own
-  /// scratch included when it has one).
+  /// Bytes the columns take per particle slot (without the in-place
+  /// permutation's two bits).
   std::size_t column_bytes() const {
-    std::size_t b = scratch_ < 0 ? sizeof(double) : 0;
+    std::size_t b = 0;
     for (int c = 0; c < kNumColumns; ++c)
       if (in_use_[c]) b += narrow(c) ? sizeof(float) : sizeof(double);
     return b;
@@ -165,13 +189,15 @@ class ParticleSet {
   void reserve(std::size_t n) {
     for (int c = 0; c < kNumColumns; ++c)
       if (in_use_[c]) narrow(c) ? fcols_[c].reserve(n) : cols_[c].reserve(n);
-    if (scratch_ < 0) spare_.reserve(n);
+    if (scratch_ < 0) {
+      cycle_start_.reserve(bitmap_words(n));
+      visited_.reserve(bitmap_words(n));
+    }
     id_.reserve(n);
   }
   void resize(std::size_t n) {
     for (int c = 0; c < kNumColumns; ++c)
       if (in_use_[c]) narrow(c) ? fcols_[c].resize(n, 0.0f) : cols_[c].resize(n, 0.0);
-    if (scratch_ < 0) spare_.resize(n, 0.0);
     id_.resize(n, 0);
     if (owned_ > n) owned_ = n;
   }
@@ -204,12 +230,25 @@ class ParticleSet {
       return col(c);
     }
   }
-  /// A rate or shift column in whichever type it has.
+  /// Column c of floats (empty unless c is narrow and in use).
+  std::span<const float> fcol(int c) const {
+    assert(narrow(c) || !in_use_[c]);
+    return fcols_[c];
+  }
+  /// A column that may be narrow (a rate, the shift, a density gradient) in
+  /// whichever type it has.
   RateColumn rate(int c) {
     return narrow(c) ? RateColumn(nullptr, fcols_[c].data()) : RateColumn(cols_[c].data(), nullptr);
   }
   /// Particle i's value of column c, as double whatever the column's type.
   double value(int c, std::size_t i) const { return narrow(c) ? static_cast<double>(fcols_[c][i]) : cols_[c][i]; }
+  /// Set particle i's value of column c (rounded to float where narrow(c)).
+  void set_value(int c, std::size_t i, double v) {
+    if (narrow(c))
+      fcols_[c][i] = static_cast<float>(v);
+    else
+      cols_[c][i] = v;
+  }
   /// fn(T{}) with T the type of the rate and shift columns (float with
   /// narrow_rates, double otherwise), for loops over every particle.
   template <class Fn>
@@ -248,8 +287,8 @@ class ParticleSet {
   std::span<std::uint64_t> id() { return id_; }
   std::span<const std::uint64_t> id() const { return id_; }
 
-  /// One particle as packed_width() doubles: every carried column in use,
-  /// then the id's bits.
+  /// One particle as packed_width() doubles: every carried column in use
+  /// (a float one widened, exactly), then the id's bits.
   int packed_width() const {
     int n = 1;
     for (int c = 0; c < kNumCarried; ++c) n += in_use_[c] ? 1 : 0;
@@ -258,58 +297,116 @@ class ParticleSet {
   static_assert(sizeof(std::uint64_t) == sizeof(double));
   void pack(std::size_t i, double* out) const {
     for (int c = 0; c < kNumCarried; ++c)
-      if (in_use_[c]) *out++ = cols_[c][i];
+      if (in_use_[c]) *out++ = value(c, i);
     std::memcpy(out, &id_[i], sizeof(double));
   }
   void unpack(std::size_t i, const double* in) {
     for (int c = 0; c < kNumCarried; ++c)
-      if (in_use_[c]) cols_[c][i] = *in++;
+      if (in_use_[c]) set_value(c, i, *in++);
     std::memcpy(&id_[i], in, sizeof(double));
   }
   /// Copy particle `from` over particle `to` (its carried columns).
   void copy(std::size_t from, std::size_t to) {
     for (int c = 0; c < kNumCarried; ++c)
-      if (in_use_[c]) cols_[c][to] = cols_[c][from];
+      if (in_use_[c]) narrow(c) ? (void)(fcols_[c][to] = fcols_[c][from]) : (void)(cols_[c][to] = cols_[c][from]);
     id_[to] = id_[from];
   }
 
   /// Exchange the contents of two columns in use (no copy).
   void swap_columns(int a, int b) {
-    assert(in_use_[a] && in_use_[b]);
+    assert(in_use_[a] && in_use_[b] && narrow(a) == narrow(b));
     cols_[a].swap(cols_[b]);
+    fcols_[a].swap(fcols_[b]);
   }
 
   /// Reorder every carried column: new[i] = old[perm[i]]. perm must be a
   /// permutation of [0, size()). The step-local columns are left undefined:
   /// the first step-local column of doubles serves as the scratch (a step
-  /// derives it after its sort), so the permutation allocates nothing and,
-  /// unless every step-local column is narrow, needs no buffer of its own.
+  /// derives it after its sort), so the permutation allocates nothing. The
+  /// columns without a scratch of their type (the float ones, and every
+  /// column when no step-local column is double) are permuted in place, a
+  /// cycle of the permutation at a time, columns shared among the threads:
+  /// two bits a particle instead of a column.
   void permute(std::span<const std::uint32_t> perm, Threading threading = Threading::serial) {
     assert(perm.size() == size());
     const long n = static_cast<long>(size());
-    auto& scratch = scratch_ >= 0 ? cols_[scratch_] : spare_;
-    for (int k = 0; k < kNumCarried; ++k) {
-      if (!in_use_[k]) continue;
-      auto& c = cols_[k];
+    const bool gather = scratch_ >= 0;
+    if (gather) {
+      auto& scratch = cols_[scratch_];
+      for (int k = 0; k < kNumCarried; ++k) {
+        if (!in_use_[k] || narrow(k)) continue;
+        auto& c = cols_[k];
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
-      for (long i = 0; i < n; ++i) scratch[static_cast<std::size_t>(i)] = c[perm[static_cast<std::size_t>(i)]];
-      c.swap(scratch);
+        for (long i = 0; i < n; ++i) scratch[static_cast<std::size_t>(i)] = c[perm[static_cast<std::size_t>(i)]];
+        c.swap(scratch);
+      }
+      // The ids through the scratch's bytes, then back.
+      double* const bits = scratch.data();
+#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
+      for (long i = 0; i < n; ++i) std::memcpy(bits + i, &id_[perm[static_cast<std::size_t>(i)]], sizeof(double));
+#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
+      for (long i = 0; i < n; ++i) std::memcpy(&id_[static_cast<std::size_t>(i)], bits + i, sizeof(double));
     }
-    // The ids through the scratch's bytes, then back.
-    double* const bits = scratch.data();
-#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
-    for (long i = 0; i < n; ++i) std::memcpy(bits + i, &id_[perm[static_cast<std::size_t>(i)]], sizeof(double));
-#pragma omp parallel for schedule(static) if (threading == Threading::openmp)
-    for (long i = 0; i < n; ++i) std::memcpy(&id_[static_cast<std::size_t>(i)], bits + i, sizeof(double));
+    bool any_in_place = !gather;
+    for (int k = 0; k < kNumCarried; ++k) any_in_place = any_in_place || (in_use_[k] && narrow(k));
+    if (!any_in_place) return;
+    mark_cycles(perm);
+    // Task k < kNumCarried: column k; kNumCarried: the ids.
+#pragma omp parallel for schedule(static, 1) if (threading == Threading::openmp)
+    for (int k = 0; k <= kNumCarried; ++k) {
+      if (k == kNumCarried) {
+        if (!gather) permute_in_place(id_.data(), perm);
+      } else if (in_use_[k] && narrow(k)) {
+        permute_in_place(fcols_[k].data(), perm);
+      } else if (in_use_[k] && !gather) {
+        permute_in_place(cols_[k].data(), perm);
+      }
+    }
   }
 
  private:
+  static constexpr std::size_t bitmap_words(std::size_t n) { return (n + 63) / 64; }
+  /// cycle_start_: one bit at the first index of each cycle of perm longer
+  /// than one (visited_ is the walk's record).
+  void mark_cycles(std::span<const std::uint32_t> perm) {
+    const std::size_t n = perm.size(), words = bitmap_words(n);
+    cycle_start_.assign(words, 0);  // within the reserved capacity: no allocation
+    visited_.assign(words, 0);
+    auto seen = [&](std::size_t i) { return (visited_[i / 64] >> (i % 64)) & 1u; };
+    for (std::size_t i = 0; i < n; ++i) {
+      if (perm[i] == i || seen(i)) continue;
+      cycle_start_[i / 64] |= std::uint64_t{1} << (i % 64);
+      std::size_t j = i;
+      do {
+        visited_[j / 64] |= std::uint64_t{1} << (j % 64);
+        j = perm[j];
+      } while (j != i);
+    }
+  }
+  /// new[i] = old[perm[i]] along each cycle mark_cycles() found.
+  template <class T>
+  void permute_in_place(T* c, std::span<const std::uint32_t> perm) const {
+    for (std::size_t w = 0; w < cycle_start_.size(); ++w)
+      for (std::uint64_t bits = cycle_start_[w]; bits != 0; bits &= bits - 1) {
+        const std::size_t s = w * 64 + static_cast<std::size_t>(std::countr_zero(bits));
+        const T first = c[s];
+        std::size_t j = s;
+        for (std::size_t k = perm[j]; k != s; k = perm[j]) {
+          c[j] = c[k];
+          j = k;
+        }
+        c[j] = first;
+      }
+  }
+
   std::array<std::vector<double>, kNumColumns> cols_;
   std::array<std::vector<float>, kNumColumns> fcols_;  // the narrow columns
   std::array<bool, kNumColumns> in_use_ = make_all_in_use();
   bool narrow_ = false;
-  int scratch_ = kAcc;         // the column permute() borrows, or -1: spare_
-  std::vector<double> spare_;  // the permutation's scratch when no step-local double column is in use
+  bool narrow_grad_ = false;
+  int scratch_ = kAcc;                      // the column permute() borrows, or -1: in place
+  std::vector<std::uint64_t> cycle_start_;  // in place: the first index of each cycle, one bit a particle
+  std::vector<std::uint64_t> visited_;      // in place: the cycles' walk, one bit a particle
   static constexpr std::array<bool, kNumColumns> make_all_in_use() {
     std::array<bool, kNumColumns> a{};
     for (bool& u : a) u = true;

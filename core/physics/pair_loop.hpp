@@ -353,6 +353,18 @@ void reference_pair_loop(std::size_t n_owned, std::size_t n_total, const FieldVi
   }
 }
 
+/// Point f's density gradients at columns [first, first + D) of ps: grho
+/// when they are double, grho_f when they are float (only the
+/// single-precision loop reads those).
+template <int D>
+void view_gradients(FieldView<D>& f, const ParticleSet<D>& ps, int first) {
+  for (int d = 0; d < D; ++d) {
+    const bool narrow = ps.narrow(first + d);
+    f.grho[d] = narrow ? nullptr : ps.data(first + d);
+    f.grho_f[d] = narrow ? ps.fcol(first + d).data() : nullptr;
+  }
+}
+
 template <int D>
 FieldView<D> field_view(const ParticleSet<D>& ps) {
   FieldView<D> f{};
@@ -363,7 +375,7 @@ FieldView<D> field_view(const ParticleSet<D>& ps) {
   f.rho = ps.rho().data();
   f.p = ps.p().data();
   f.m = ps.m().data();
-  for (int d = 0; d < D; ++d) f.grho[d] = ps.grad_rho(d).data();
+  view_gradients(f, ps, ParticleSet<D>::kGradRho);
   for (int k = 0; k < D * (D + 1) / 2; ++k) f.L[k] = ps.corr(k).data();
   return f;
 }

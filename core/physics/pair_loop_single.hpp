@@ -111,6 +111,14 @@ struct StagedCandidates {
     else
       return 0.0f;
   }
+  /// Particle i's density gradient d in float, from whichever column holds it.
+  template <unsigned Inputs>
+  static float gradient(const FieldView<D>& f, int d, std::uint32_t i) {
+    if constexpr ((Inputs & kInGrho) != 0)
+      return f.grho_f[d] ? f.grho_f[d][i] : static_cast<float>(f.grho[d][i]);
+    else
+      return 0.0f;
+  }
   /// Particle i's record, one float at a time (the reference).
   template <unsigned Inputs>
   static void record(const FieldView<D>& f, std::uint32_t i, float* e) {
@@ -119,8 +127,8 @@ struct StagedCandidates {
     e[kSRho] = field<Inputs, kInRho>(f.rho, i);
     e[kSP] = field<Inputs, kInP>(f.p, i);
     e[kSM] = field<Inputs, kInM>(f.m, i);
-    e[kSGrho] = field<Inputs, kInGrho>(f.grho[0], i);
-    e[kSGrho + 1] = field<Inputs, kInGrho>(f.grho[1], i);
+    e[kSGrho] = gradient<Inputs>(f, 0, i);
+    e[kSGrho + 1] = gradient<Inputs>(f, 1, i);
     e[7] = 0.0f;
   }
 #ifdef REEFSPH_SIMD_CANDIDATES
@@ -130,6 +138,14 @@ struct StagedCandidates {
   static __m128 four(const double* c, std::uint32_t i) {
     if constexpr ((Inputs & In) != 0)
       return _mm256_cvtpd_ps(_mm256_loadu_pd(c + i));
+    else
+      return _mm_setzero_ps();
+  }
+  /// The density gradient d of four particles in float.
+  template <unsigned Inputs>
+  static __m128 four_gradients(const FieldView<D>& f, int d, std::uint32_t i) {
+    if constexpr ((Inputs & kInGrho) != 0)
+      return f.grho_f[d] ? _mm_loadu_ps(f.grho_f[d] + i) : _mm256_cvtpd_ps(_mm256_loadu_pd(f.grho[d] + i));
     else
       return _mm_setzero_ps();
   }
@@ -143,8 +159,8 @@ struct StagedCandidates {
       const std::uint32_t b = b0 + static_cast<std::uint32_t>(i);
       __m128 lo0 = four<Inputs, kInV>(f.v[0], b), lo1 = four<Inputs, kInV>(f.v[1], b);
       __m128 lo2 = four<Inputs, kInRho>(f.rho, b), lo3 = four<Inputs, kInP>(f.p, b);
-      __m128 hi0 = four<Inputs, kInM>(f.m, b), hi1 = four<Inputs, kInGrho>(f.grho[0], b);
-      __m128 hi2 = four<Inputs, kInGrho>(f.grho[1], b), hi3 = _mm_setzero_ps();
+      __m128 hi0 = four<Inputs, kInM>(f.m, b), hi1 = four_gradients<Inputs>(f, 0, b);
+      __m128 hi2 = four_gradients<Inputs>(f, 1, b), hi3 = _mm_setzero_ps();
       _MM_TRANSPOSE4_PS(lo0, lo1, lo2, lo3);
       _MM_TRANSPOSE4_PS(hi0, hi1, hi2, hi3);
       _mm256_store_ps(rec[n + i], _mm256_set_m128(hi0, lo0));
@@ -351,7 +367,8 @@ struct SingleGatherer {
 /// particle a (in cell order), `terms` over its neighbours within the
 /// support in the double loop's order, then store(a, acc) with the sums in
 /// double. A cell whose stencil holds more than the staging's capacity
-/// (about 110 particles a cell) runs the double loop for its particles.
+/// (about 110 particles a cell) runs the double loop for its particles
+/// (reading the density gradients from their float columns when they are).
 template <int D, class Kernel, class Terms, class Store>
 void pair_loop_single(const CellList<D>& cells, const FieldView<D>& f, const Kernel& kernel, const Terms& terms,
                       Store&& store, Threading threading) {
@@ -365,14 +382,19 @@ void pair_loop_single(const CellList<D>& cells, const FieldView<D>& f, const Ker
     if (b0 == e0) return;
     detail::StagedCandidates<D> staged;
     if (!staged.template gather<inputs>(cells, f, r)) {
-      detail::NoObserver none;
-      const auto stencil = cells.stencil(r);
-      for (auto a = b0; a < e0; ++a) {
-        detail::Gatherer<D, Kernel, Terms, detail::NoObserver> g(f, kernel, terms, none, s2, a);
-        g.stencil_ranges(cells, stencil);
-        g.flush();
-        store(static_cast<std::size_t>(a), g.sum.total());
-      }
+      auto crowded = [&](const auto& t) {
+        detail::NoObserver none;
+        const auto stencil = cells.stencil(r);
+        for (auto a = b0; a < e0; ++a) {
+          detail::Gatherer<D, Kernel, std::decay_t<decltype(t)>, detail::NoObserver> g(f, kernel, t, none, s2, a);
+          g.stencil_ranges(cells, stencil);
+          g.flush();
+          store(static_cast<std::size_t>(a), g.sum.total());
+        }
+      };
+      if constexpr ((inputs & kInGrho) != 0)
+        if (f.grho_f[0]) return crowded(WithFloatGradients<Terms>::of(terms));
+      crowded(terms);
       return;
     }
     for (auto a = b0; a < e0; ++a) {

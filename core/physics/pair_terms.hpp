@@ -61,6 +61,7 @@ struct FieldView {
   const R* m;
   const R* grho[D];             // renormalised density gradient (DeltaDiffusion with the Antuono correction)
   const R* L[D * (D + 1) / 2];  // corrected-gradient matrix (PressureCorrected), entries as kSym
+  const float* grho_f[D];       // grho in float, grho null, when its columns are (single-precision pairs)
 };
 
 /// Geometry of one pair, computed once by the loop and shared by all terms.
@@ -410,6 +411,46 @@ struct TermList {
   REEFSPH_PAIR_TERM void apply(std::index_sequence<I...>, const FieldView<D, R>& f, int a, int b,
                                const PairGeom<D, R>& g, Accumulator<D, R>& acc) const {
     (std::get<I>(terms)(f, a, b, g, acc), ...);
+  }
+};
+
+/// Antuono's diffusion reading the density gradients from float columns
+/// (FieldView::grho_f) in the double loop, which a crowded cell of the
+/// single-precision loop runs: the same sum as DeltaDiffusion<D, true> on
+/// double columns holding the float values.
+template <int D>
+struct DeltaDiffusionFloatGradients : DeltaDiffusion<D, true> {
+  template <class R>
+  REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& geo,
+                                    Accumulator<D, R>& acc) const {
+    R gdx = 0;
+    for (int d = 0; d < D; ++d) gdx += (R(f.grho_f[d][a]) + R(f.grho_f[d][b])) * geo.dx[d];
+    const R vb = f.m[b] / f.rho[b];
+    acc.drho += R(this->delta) * R(this->h) * R(this->c0) * vb * geo.F * (R(2) * (f.rho[a] - f.rho[b]) - gdx);
+  }
+};
+
+/// A term, or a list of them, with Antuono's diffusion reading float
+/// gradients (of()); every other term as it is.
+template <class T>
+struct WithFloatGradients {
+  using type = T;
+  static const T& of(const T& t) { return t; }
+};
+template <int D>
+struct WithFloatGradients<DeltaDiffusion<D, true>> {
+  using type = DeltaDiffusionFloatGradients<D>;
+  static type of(const DeltaDiffusion<D, true>& t) { return {t}; }
+};
+template <int D, class... Terms>
+struct WithFloatGradients<TermList<D, Terms...>> {
+  using type = TermList<D, typename WithFloatGradients<Terms>::type...>;
+  static type of(const TermList<D, Terms...>& list) {
+    return {std::apply(
+        [](const auto&... t) {
+          return std::tuple<typename WithFloatGradients<Terms>::type...>{WithFloatGradients<Terms>::of(t)...};
+        },
+        list.terms)};
   }
 };
 

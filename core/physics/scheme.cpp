@@ -161,8 +161,7 @@ class ImprovedScheme final : public Scheme {
     template <class Terms, class Store>
     void pass(const Terms& terms, Store&& store) {
       FieldView<D> f = field_view(ps);
-      if (lagged())
-        for (int d = 0; d < D; ++d) f.grho[d] = ps.grad_rho_lagged(d).data();
+      if (lagged()) view_gradients(f, ps, PS::kGradLag);
       run_rates_pass(ctx, f, scheme.kernel_, terms, store);
     }
     /// Antuono's diffusion reads the gradients of the step before (the pass
@@ -172,11 +171,11 @@ class ImprovedScheme final : public Scheme {
     /// of the renormalisation sums at r^0 (as the Regulariser takes them).
     void prime_gradient() {
       const TermList<D, RenormalisationSums<D>> terms{};
-      auto gx = ps.grad_rho_lagged(0), gy = ps.grad_rho_lagged(1);
+      const RateColumn gx = ps.rate(PS::kGradLag), gy = ps.rate(PS::kGradLag + 1);
       run_pass(ctx, scheme.kernel_, terms, [&](std::size_t a, const Accumulator<D>& acc) {
         const Vec2 g = density_gradient(acc, renormalise(acc.M));
-        gx[a] = g.x();
-        gy[a] = g.y();
+        gx.set(a, g.x());
+        gy.set(a, g.y());
       });
       static constexpr std::array<int, 2> cols{PS::kGradLag, PS::kGradLag + 1};
       ctx.domain.refresh_halo(ps, cols);

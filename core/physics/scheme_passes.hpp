@@ -251,8 +251,7 @@ struct Regulariser {
   StepContext& ctx;
   const Kernel& k;
   ShiftRule rule;
-  std::span<double> gx, gy;
-  RateColumn sx, sy;
+  RateColumn gx, gy, sx, sy;
   std::span<const double> px, py;
   Regulariser(StepContext& c, const Kernel& kernel)
       : ctx(c),
@@ -260,8 +259,8 @@ struct Regulariser {
         rule{c.scene.scheme.shifting_coefficient, c.scene.scheme.shifting == ShiftingKind::delta_plus ? 0.2 : 0.0,
              kernel.h, c.scene.scheme.shifting_surface_lambda,
              c.scene.scheme.shifting_max_over_dp * c.scene.particles.dp},
-        gx(c.state.particles.grad_rho(0)),
-        gy(c.state.particles.grad_rho(1)),
+        gx(c.state.particles.rate(PS::kGradRho)),
+        gy(c.state.particles.rate(PS::kGradRho + 1)),
         sx(c.state.particles.rate(PS::kShift)),
         sy(c.state.particles.rate(PS::kShift + 1)),
         px(c.state.particles.x(0)),
@@ -272,8 +271,8 @@ struct Regulariser {
     // Antuono's gradient from the fluid's own sums: exact for linear fields.
     const Renormalised r = renormalise(acc.M);
     const Vec2 g = density_gradient(acc, r);
-    gx[a] = g.x();
-    gy[a] = g.y();
+    gx.set(a, g.x());
+    gy.set(a, g.y());
     if (ctx.scene.scheme.shifting == ShiftingKind::none) return;
     // The shift and the surface test see the wall images: a wall is not a
     // free surface, and does not draw particles into it.

@@ -135,7 +135,8 @@ class ImageSummer {
                           L_.p,
                           L_.m,
                           {L_.zero, L_.zero},
-                          {L_.corr[0], L_.corr[1], L_.corr[2]}};
+                          {L_.corr[0], L_.corr[1], L_.corr[2]},
+                          {nullptr, nullptr}};
     sum_.add(lf, 0, idx_, F_, W_, n_, terms_);
     n_ = 0;
   }

@@ -31,6 +31,8 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
   use.regularisation = scene_.scheme.regularises();
   use.correction = scene_.scheme.gradient_correction != GradientCorrection::none;
   use.narrow_rates = scene_.scheme.pair_precision == PairPrecision::single;
+  // The reference loop is double throughout and reads the gradients as such.
+  use.narrow_gradients = use.narrow_rates && scene_.run.loop != PairLoopKind::reference;
   if (restored)
     state_ = std::move(*restored);
   else
