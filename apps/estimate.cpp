@@ -279,7 +279,9 @@ Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::js
   // brackets: at 287,714 particles delta-plus at h = 2 dp 80.5 MB (81.7),
   // at 2.5 dp 82.6 (81.2), improved at 1.5 dp 75.9 (75.5), conventional at
   // 1.5 dp 61.4 (61.7); at 1,151,621 delta-plus at 2 dp 268.0 (269.7),
-  // improved at 1.5 dp 245.6 (244.8).
+  // improved at 1.5 dp 245.6 (244.8). Delta-plus in single precision with
+  // HDF5 static and its gradients in float (perf/speed.md, 2026-12-25):
+  // 63.9 MB at 287,714 (65.3), 212.6 at 1,151,621 (222.2).
   const double bytes =
       13e6 + static_cast<double>(sim.resident_bytes()) + n * (20.0 + pair_and_image_bytes_per_particle(s));
   add("memory_bytes", static_cast<long>(bytes));
