@@ -48,7 +48,7 @@ Block make_block(long n) {
       b.ps.rho()[i] = kRho0 + 0.1 * j(rng) / kDp;
       b.ps.p()[i] = kC0 * kC0 * (b.ps.rho()[i] - kRho0);
       b.ps.m()[i] = kRho0 * kDp * kDp;
-      b.ps.id()[i] = i;
+      b.ps.id()[i] = static_cast<ParticleId>(i);
     }
   const Vec2 hi(static_cast<double>(nx) * kDp, static_cast<double>(ny) * kDp);
   b.cells.setup(Grid<2>::cover(Vec2(-2 * kH, -2 * kH), hi + Vec2(2 * kH, 2 * kH), 2 * kH), count);

@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <array>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "parallel/h5_util.hpp"
 
@@ -67,7 +69,11 @@ Checkpoint read_one(const std::filesystem::path& path) {
   ps.use_columns(use);
   ps.resize(id.size());
   ps.set_owned(id.size());
-  std::copy(id.begin(), id.end(), ps.id().begin());
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    if (id[i] > std::numeric_limits<ParticleId>::max())
+      throw std::runtime_error("/particles/id: " + std::to_string(id[i]) + " is past the ids a run can number");
+    ps.id()[i] = static_cast<ParticleId>(id[i]);
+  }
   for (int c = 0; c < PS::kNumCarried; ++c) {
     if (!ps.in_use(c)) continue;
     const auto col = read_all<double>(file.get(), std::string("/particles/") + kColumns[c], H5T_NATIVE_DOUBLE);
@@ -142,7 +148,7 @@ void CheckpointWriter::write(const SimState& s, const std::string& local_meta, c
           h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_FLOAT, ps.fcol(c).data(), n, 1, rows, transfer_.get());
         else if (ps.in_use(c))
           h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_DOUBLE, ps.data(c), n, 1, rows, transfer_.get());
-      h5::write_rows(g.get(), "id", H5T_NATIVE_UINT64, ps.id().data(), n, 1, rows, transfer_.get());
+      h5::write_ids(g.get(), ps.id().data(), n, rows, transfer_.get());
     }
     {
       const H5Handle g =

@@ -95,6 +95,14 @@ void write_rows_chunked(hid_t where, const std::string& name, hid_t type, std::s
   }
 }
 
+void write_ids(hid_t where, const std::uint32_t* ids, std::size_t n, const Rows& rows, hid_t transfer) {
+  write_rows_chunked(where, "id", H5T_NATIVE_UINT64, n, 1, rows, transfer,
+                     [&](std::size_t first, std::size_t count, void* out) {
+                       auto* o = static_cast<std::uint64_t*>(out);
+                       for (std::size_t i = 0; i < count; ++i) o[i] = ids[first + i];
+                     });
+}
+
 void write_string_attribute(hid_t where, const std::string& name, const std::string& text) {
   const H5Handle type = hold(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
   check(H5Tset_size(type.get(), text.empty() ? 1 : text.size()), "H5Tset_size");

@@ -10,6 +10,7 @@
 #include <mpi.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -52,6 +53,10 @@ Rows rows_of(std::size_t n, MPI_Comm comm);
 /// selection.
 void write_rows(hid_t where, const std::string& name, hid_t type, const void* data, std::size_t n, std::size_t cols,
                 const Rows& rows, hid_t transfer);
+
+/// The particles' ids (32 bits in memory) as the dataset "id" of 64-bit
+/// unsigned integers, a chunk at a time (write_rows_chunked).
+void write_ids(hid_t where, const std::uint32_t* ids, std::size_t n, const Rows& rows, hid_t transfer);
 
 /// Writes rows [first, first + count) of this rank's rows, `cols` values of
 /// the dataset's type each, to `out`.

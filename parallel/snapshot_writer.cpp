@@ -165,7 +165,7 @@ void SnapshotWriter::write(const SimState& st) {
     check(H5Awrite(b.get(), H5T_NATIVE_LONG, &st.step), "H5Awrite step");
   }
   const hid_t xfer = transfer_.get();
-  h5::write_rows(g.get(), "id", H5T_NATIVE_UINT64, ps.id().data(), n, 1, rows, xfer);
+  h5::write_ids(g.get(), ps.id().data(), n, rows, xfer);
   // Positions and velocities are rows of two, interleaved from two columns
   // a chunk at a time: no copy of the particles' size is ever made.
   for (const int first_col : {ParticleSet<2>::kX, ParticleSet<2>::kV}) {

@@ -24,7 +24,7 @@ using Pairs = std::set<std::pair<std::uint64_t, std::uint64_t>>;
 struct Recorder {
   static constexpr bool needs_W = false;
   static constexpr unsigned outputs = kOutAcc;  // writes nothing; the loops add zeros
-  const std::uint64_t* id;
+  const ParticleId* id;
   Pairs* out;
   void operator()(const FieldView<2>&, int a, int b, const PairGeom<2>&, Accumulator<2>&) const {
     out->insert({id[a], id[b]});
@@ -46,7 +46,7 @@ ParticleSet<2> cloud(std::size_t n, double lo, double hi, double cell, unsigned 
     if (i % 9 == 2) x = lo + k(rng) * cell;
     ps.x(0)[i] = x;
     ps.x(1)[i] = y;
-    ps.id()[i] = 1000 + (i * 7919) % n;  // ids not in storage order
+    ps.id()[i] = static_cast<ParticleId>(1000 + (i * 7919) % n);  // ids not in storage order
     ps.m()[i] = 1.0;
     ps.rho()[i] = 1.0;
   }
@@ -78,7 +78,7 @@ TEST(CellList, NeighbourSetsEqualBruteForce) {
     for (int i = 0; i < 4; ++i) {
       ps.x(0)[n0 + i] = xs[i];
       ps.x(1)[n0 + i] = 0.5;
-      ps.id()[n0 + i] = 9000 + i;
+      ps.id()[n0 + i] = static_cast<ParticleId>(9000 + i);
       ps.m()[n0 + i] = ps.rho()[n0 + i] = 1.0;
     }
     const Pairs expected = brute_force(ps, k.support());

@@ -22,7 +22,7 @@ PS slab(std::size_t n, double x0, std::uint64_t first_id, std::mt19937& rng) {
   PS ps;
   ps.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    ps.id()[i] = first_id + i;
+    ps.id()[i] = static_cast<ParticleId>(first_id + i);
     ps.x(0)[i] = x0 + u(rng);
     ps.x(1)[i] = u(rng);
     ps.v(0)[i] = u(rng);

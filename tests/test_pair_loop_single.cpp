@@ -48,7 +48,7 @@ ParticleSet<2> cloud(unsigned seed, std::size_t halo = 0, int nx = 30, int ny = 
       ps.m()[k] = kRho0 * kDp * kDp * (1.0 + 0.1 * ((i + j) % 3));
       ps.grad_rho(0)[k] = grad(rng);
       ps.grad_rho(1)[k] = grad(rng);
-      ps.id()[k] = k;
+      ps.id()[k] = static_cast<ParticleId>(k);
     }
   return ps;
 }

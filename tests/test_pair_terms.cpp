@@ -38,7 +38,7 @@ ParticleSet<2> cloud(unsigned seed, int nx = 30, int ny = 20) {
       ps.rho()[k] = kRho0 + drho(rng);
       ps.p()[k] = kC0 * kC0 * (ps.rho()[k] - kRho0);
       ps.m()[k] = kRho0 * kDp * kDp * (1.0 + 0.1 * ((i + j) % 3));  // unequal masses
-      ps.id()[k] = k;
+      ps.id()[k] = static_cast<ParticleId>(k);
     }
   return ps;
 }

@@ -37,7 +37,7 @@ ParticleSet<2> block(double gx, double gy) {
       ps.x(1)[k] = (j + 0.5) * kDp;
       ps.rho()[k] = kRho0 + gx * ps.x(0)[k] + gy * ps.x(1)[k];
       ps.m()[k] = ps.rho()[k] * kDp * kDp;  // volumes dp^2
-      ps.id()[k] = k;
+      ps.id()[k] = static_cast<ParticleId>(k);
     }
   return ps;
 }

@@ -270,7 +270,7 @@ TEST(Simulation, PermutationKeepsTheStateWhateverItsScratch) {
         ps.use_columns(use);
         ps.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
-          ps.id()[i] = 1000 + i;
+          ps.id()[i] = static_cast<ParticleId>(1000 + i);
           for (int c = 0; c < PS::kNumCarried; ++c) ps.set_value(c, i, 1000.0 * c + static_cast<double>(i));
         }
         EXPECT_EQ(ps.narrow(PS::kGradLag), k.narrow_gradients);

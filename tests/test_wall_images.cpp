@@ -51,7 +51,7 @@ TEST(WallImages, ScreenedScanGivesThePlainScansSumsBitwise) {
     ps.p()[k] = kRho0 * 9.81 * (0.15 - xs[k].y()) * (1.0 + 0.1 * unit(rng));
     ps.rho()[k] = kRho0 + ps.p()[k] / (kC0 * kC0);
     ps.m()[k] = kRho0 * kDp * kDp;
-    ps.id()[k] = k;
+    ps.id()[k] = static_cast<ParticleId>(k);
   }
   CellList<2> cells;
   cells.setup(Grid<2>::cover(Vec2(-0.2, -0.1), Vec2(0.5, 0.3), 2 * kH), n);

@@ -6,8 +6,12 @@
 #include <cstdint>
 #include <limits>
 #include <sstream>
+#include <string>
 #include <unordered_map>
 #include <utility>
+
+#include "core/scene/config.hpp"
+#include "core/scene/keys.hpp"
 
 namespace reefsph {
 
@@ -121,6 +125,10 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
       surface.push_back(w.pressure == InitialPressure::still_level ? w.surface
                                                                    : top_above(w.polygon, pos[i], w.surface));
   }
+  if (pos.size() > std::numeric_limits<ParticleId>::max())
+    throw InputError(scene.source + ": particles.dp = " + toml_text(Value(scene.particles.dp)) + " m fills " +
+                     std::to_string(pos.size()) + " particles, more than the " +
+                     std::to_string(std::numeric_limits<ParticleId>::max()) + " a run can number");
   ParticleSet<2> ps;
   ps.use_columns(use);
   ps.resize(pos.size());
@@ -133,7 +141,7 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
     ps.rho()[i] = fl.rho0 + p / (fl.c0 * fl.c0);
     if (use.half_step) ps.rho_half()[i] = ps.rho()[i];
     ps.m()[i] = (scene.particles.mass == ParticleMass::initial_density ? ps.rho()[i] : fl.rho0) * dp * dp;
-    ps.id()[i] = i;
+    ps.id()[i] = static_cast<ParticleId>(i);
   }
   return ps;
 }

@@ -41,7 +41,6 @@
 #include <bit>
 #include <cassert>
 #include <cstdint>
-#include <cstring>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -49,6 +48,11 @@
 #include "core/particles/threading.hpp"
 
 namespace reefsph {
+
+/// A particle's global id: its index in the lattice the run filled, 32 bits
+/// in memory (fill_water refuses more particles than that numbers), 64 in
+/// the files.
+using ParticleId = std::uint32_t;
 
 /// Which of the optional columns a scheme uses (ParticleSet::use_columns).
 struct ColumnUse {
@@ -284,26 +288,25 @@ class ParticleSet {
   std::span<const double> shift(int d) const { return col(kShift + d); }
   std::span<double> corr(int k) { return col(kCorr + k); }
   std::span<const double> corr(int k) const { return col(kCorr + k); }
-  std::span<std::uint64_t> id() { return id_; }
-  std::span<const std::uint64_t> id() const { return id_; }
+  std::span<ParticleId> id() { return id_; }
+  std::span<const ParticleId> id() const { return id_; }
 
   /// One particle as packed_width() doubles: every carried column in use
-  /// (a float one widened, exactly), then the id's bits.
+  /// (a float one widened, exactly), then the id (exactly).
   int packed_width() const {
     int n = 1;
     for (int c = 0; c < kNumCarried; ++c) n += in_use_[c] ? 1 : 0;
     return n;
   }
-  static_assert(sizeof(std::uint64_t) == sizeof(double));
   void pack(std::size_t i, double* out) const {
     for (int c = 0; c < kNumCarried; ++c)
       if (in_use_[c]) *out++ = value(c, i);
-    std::memcpy(out, &id_[i], sizeof(double));
+    *out = static_cast<double>(id_[i]);  // exact: ids have 32 bits, doubles 53
   }
   void unpack(std::size_t i, const double* in) {
     for (int c = 0; c < kNumCarried; ++c)
       if (in_use_[c]) set_value(c, i, *in++);
-    std::memcpy(&id_[i], in, sizeof(double));
+    id_[i] = static_cast<ParticleId>(*in);
   }
   /// Copy particle `from` over particle `to` (its carried columns).
   void copy(std::size_t from, std::size_t to) {
@@ -340,12 +343,13 @@ class ParticleSet {
         for (long i = 0; i < n; ++i) scratch[static_cast<std::size_t>(i)] = c[perm[static_cast<std::size_t>(i)]];
         c.swap(scratch);
       }
-      // The ids through the scratch's bytes, then back.
-      double* const bits = scratch.data();
+      // The ids through the scratch as doubles (exact), then back.
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
-      for (long i = 0; i < n; ++i) std::memcpy(bits + i, &id_[perm[static_cast<std::size_t>(i)]], sizeof(double));
+      for (long i = 0; i < n; ++i)
+        scratch[static_cast<std::size_t>(i)] = static_cast<double>(id_[perm[static_cast<std::size_t>(i)]]);
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
-      for (long i = 0; i < n; ++i) std::memcpy(&id_[static_cast<std::size_t>(i)], bits + i, sizeof(double));
+      for (long i = 0; i < n; ++i)
+        id_[static_cast<std::size_t>(i)] = static_cast<ParticleId>(scratch[static_cast<std::size_t>(i)]);
     }
     bool any_in_place = !gather;
     for (int k = 0; k < kNumCarried; ++k) any_in_place = any_in_place || (in_use_[k] && narrow(k));
@@ -412,7 +416,7 @@ class ParticleSet {
     for (bool& u : a) u = true;
     return a;
   }
-  std::vector<std::uint64_t> id_;
+  std::vector<ParticleId> id_;
   std::size_t owned_ = 0;
 };
 

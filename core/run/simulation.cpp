@@ -306,7 +306,7 @@ namespace {
 // The columns, the id, and the cell sort's cell and permutation; a cell's
 // four indices (Morton ranks both ways, its owned and halo starts).
 std::size_t slot_bytes(const ParticleSet<2>& ps) {
-  return ps.column_bytes() + sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t);
+  return ps.column_bytes() + sizeof(ParticleId) + 2 * sizeof(std::uint32_t);
 }
 constexpr std::size_t kCellBytes = 4 * sizeof(std::uint32_t);
 }  // namespace
