@@ -55,7 +55,8 @@ ResumePoint load_resume_point(const std::filesystem::path& dir) {
   std::string why;
   auto ck = read_checkpoint(dir, why);
   if (!ck) throw InputError(dir.string() + ": no checkpoint to resume from (" + why + ")");
-  ResumePoint rp{std::move(*ck), {}};
+  // Resuming from checkpoint.prev.h5 says why checkpoint.h5 was passed over.
+  ResumePoint rp{std::move(*ck), {}, why};
   try {
     rp.meta = nlohmann::json::parse(rp.checkpoint.meta);
     for (const char* k : {"phase", "scene", "time_end", "intervals", "parameters", "counters", "snapshots", "files"})

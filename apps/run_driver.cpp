@@ -208,6 +208,7 @@ void RunDriver::start_run_json() {
                                {"phase", resume_->meta.at("phase")},
                                {"step", ck.state.step},
                                {"time", ck.state.time}});
+    if (!resume_->skipped.empty()) run_["resumed"].back()["skipped"] = resume_->skipped;
     run_.erase("message");
     run_.erase("finished");
   }
@@ -348,6 +349,9 @@ int RunDriver::run_steps() {
   start_run_json();
   if (writer_ && fresh)
     for (const auto& w : sim_->warnings()) std::cerr << "reefsph: warning: " << w << "\n";
+  if (writer_ && !fresh && !resume_->skipped.empty())
+    std::cerr << "reefsph: warning: resuming from " << resume_->checkpoint.file.string() << ": " << resume_->skipped
+              << "\n";
   checkpoints_ = session_.make_checkpoint_writer(opt_.out);
   install_stop_signals();
   started_ = last_checkpoint_ = Clock::now();

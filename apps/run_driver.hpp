@@ -39,6 +39,7 @@ struct RunOptions {
 struct ResumePoint {
   Checkpoint checkpoint;
   nlohmann::json meta;
+  std::string skipped;  // why the newer checkpoint could not be read, when the older one is resumed
 };
 
 /// The newest complete checkpoint in `dir` (every rank reads it);

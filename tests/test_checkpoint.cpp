@@ -1,7 +1,8 @@
 // Checkpoints through the reefsph program: an output folder holding a run
 // is not overwritten without --force; a resume must be the same scene; a
-// damaged latest checkpoint falls back to the one before it and still gives
-// the uninterrupted run's rows; a complete run has nothing to resume. (The
+// damaged latest checkpoint falls back to the one before it, says so, and
+// still gives the uninterrupted run's rows; an id past 32 bits is refused;
+// a complete run has nothing to resume. (The
 // bitwise restart equivalence of particles and every file, serial and over
 // ranks, is in test_mpi_equivalence.)
 #include <gtest/gtest.h>
@@ -176,6 +177,36 @@ TEST(Checkpoint, DamagedLatestCheckpointFallsBackToThePreviousOne) {
   // the same bytes as the run that was never stopped.
   EXPECT_EQ(slurp(cut / "diagnostics.csv"), slurp(full / "diagnostics.csv"));
   EXPECT_EQ(slurp(cut / "snapshots.xdmf"), slurp(full / "snapshots.xdmf"));
+  // And it says so: on stderr and in run.json's record of the resume.
+  EXPECT_NE(r.output.find("warning: resuming from " + (cut / "checkpoint.prev.h5").string()), std::string::npos)
+      << r.output;
+  const auto resumed = nlohmann::json::parse(slurp(cut / "run.json")).at("resumed").at(0);
+  EXPECT_EQ(resumed.at("checkpoint"), "checkpoint.prev.h5");
+  EXPECT_NE(resumed.value("skipped", "").find((cut / "checkpoint.h5").string()), std::string::npos) << resumed;
+}
+
+// Ids are 32 bits in memory and 64 in the file: an id past 32 bits (a file
+// from elsewhere, or damaged) is refused with its value, not wrapped, and
+// the previous checkpoint is resumed instead.
+TEST(Checkpoint, IdPastThirtyTwoBitsIsRefused) {
+  const auto dir = temp_dir("wide-id");
+  ASSERT_EQ(run(kRun + " --stop-after-steps 100 --out " + dir.string()).code, 4);
+  {
+    const hid_t f = H5Fopen((dir / "checkpoint.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    auto id = reefsph::testing::read<unsigned long long>(f, "/particles/id", H5T_NATIVE_ULLONG);
+    ASSERT_FALSE(id.empty());
+    id[3] = 1ull << 40;
+    const hid_t ds = H5Dopen2(f, "/particles/id", H5P_DEFAULT);
+    ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_ULLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, id.data()), 0);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
+  const Result r = run("resume " + dir.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("/particles/id: 1099511627776 is past the ids a run can number"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "run.json")).at("resumed").at(0).at("checkpoint"), "checkpoint.prev.h5");
 }
 
 TEST(Checkpoint, NothingToResume) {
