@@ -29,6 +29,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -239,15 +240,29 @@ class WallImages {
   void begin_step(const Walls& walls, const CellList<2>& cells, const FieldView<2>& f, std::size_t n_owned,
                   std::size_t n_total, Threading threading) {
     grow();
-    slot_.resize(n_owned);
-    const long n = static_cast<long>(n_owned);
+    // One bit a particle (it has mirrors), a word of 64 particles at a time
+    // so that no two threads write one word; slots numbered in particle
+    // order, a word's first slot kept beside it.
+    const std::size_t words = (n_owned + 63) / 64;
+    mirrored_.resize(words);
+    first_slot_.resize(words);
+    const long nw = static_cast<long>(words);
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
-    for (long i = 0; i < n; ++i) {
-      const Vec2 x(f.x[0][i], f.x[1][i]);
-      slot_[static_cast<std::size_t>(i)] = walls.mirrored(x, cells.cell_of(static_cast<std::size_t>(i))) ? 1 : 0;
+    for (long w = 0; w < nw; ++w) {
+      std::uint64_t bits = 0;
+      const std::size_t i0 = static_cast<std::size_t>(w) * 64, i1 = std::min(i0 + 64, n_owned);
+      for (std::size_t i = i0; i < i1; ++i) {
+        const Vec2 x(f.x[0][i], f.x[1][i]);
+        if (walls.mirrored(x, cells.cell_of(i))) bits |= std::uint64_t{1} << (i - i0);
+      }
+      mirrored_[static_cast<std::size_t>(w)] = bits;
     }
     int used = 0;
-    for (auto& s : slot_) s = s ? used++ : -1;
+    for (std::size_t w = 0; w < words; ++w) {
+      first_slot_[w] = used;
+      used += std::popcount(mirrored_[w]);
+    }
+    const long n = static_cast<long>(n_owned);
     if (static_cast<std::size_t>(used) > mirrors_.size()) {
       mirrors_.resize(static_cast<std::size_t>(used) + static_cast<std::size_t>(used) / 4);
       count_.resize(mirrors_.size());
@@ -255,13 +270,13 @@ class WallImages {
     }
     used_ = used;
     // The mirrors are found again for the particles that have them (about
-    // one in ten), so that the first pass stores one int per particle
+    // one in ten), so that the first pass stores one bit per particle
     // instead of a 104-byte Mirrors for every particle.
     // Indices past the packed entry's room cannot be recorded: scan them.
     const bool recordable = n_total <= detail::kImageIndexMask;
 #pragma omp parallel for schedule(static) if (threading == Threading::openmp)
     for (long i = 0; i < n; ++i) {
-      const int s = slot_[static_cast<std::size_t>(i)];
+      const int s = slot(static_cast<std::size_t>(i));
       if (s < 0) continue;
       const Vec2 x(f.x[0][i], f.x[1][i]);
       mirrors_[static_cast<std::size_t>(s)] = walls.mirrors(x, cells.cell_of(static_cast<std::size_t>(i)));
@@ -269,7 +284,11 @@ class WallImages {
     }
   }
   /// -1: particle a has no mirrors.
-  int slot(std::size_t a) const { return slot_[a]; }
+  int slot(std::size_t a) const {
+    const std::uint64_t bits = mirrored_[a / 64], below = (std::uint64_t{1} << (a % 64)) - 1;
+    if (((bits >> (a % 64)) & 1u) == 0) return -1;
+    return first_slot_[a / 64] + std::popcount(bits & below);
+  }
   const Walls::Mirrors& mirrors(int s) const { return mirrors_[static_cast<std::size_t>(s)]; }
   /// The recorded images of slot s, or nullptr if they must be scanned
   /// (record() then tells where a scan may record them).
@@ -305,7 +324,8 @@ class WallImages {
   }
   int slots_;
   int used_ = 0;
-  std::vector<int> slot_;
+  std::vector<std::uint64_t> mirrored_;  // bit a % 64 of word a / 64: particle a has mirrors
+  std::vector<int> first_slot_;          // the slot of each word's first particle with mirrors
   std::vector<Walls::Mirrors> mirrors_;
   std::vector<int> count_;
   std::vector<std::uint32_t> entries_;
