@@ -130,7 +130,9 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
                      std::to_string(pos.size()) + " particles, more than the " +
                      std::to_string(std::numeric_limits<ParticleId>::max()) + " a run can number");
   ParticleSet<2> ps;
-  ps.use_columns(use);
+  ColumnUse carried = use;
+  carried.scratch = carried.regularisation = carried.correction = false;
+  ps.use_columns(carried);
   ps.resize(pos.size());
   ps.set_owned(pos.size());
   for (std::size_t i = 0; i < pos.size(); ++i) {
@@ -143,6 +145,10 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
     ps.m()[i] = (scene.particles.mass == ParticleMass::initial_density ? ps.rho()[i] : fl.rho0) * dp * dp;
     ps.id()[i] = static_cast<ParticleId>(i);
   }
+  // The lattice's lists freed, then the step-local columns taken into use.
+  std::vector<Vec2>().swap(pos);
+  std::vector<double>().swap(surface);
+  ps.use_columns(use);
   return ps;
 }
 

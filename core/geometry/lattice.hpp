@@ -20,8 +20,10 @@ namespace reefsph {
 /// region's bounding box.
 /// When a region's lattice does not reach its `surface` (the region's height
 /// is not a multiple of dp) a message is appended to `warnings`. The set
-/// holds the columns `use` names (ParticleSet::use_columns) from the start,
-/// so that the set-up never touches columns the run then frees.
+/// holds the carried columns `use` names (ParticleSet::use_columns) from
+/// the start, so that the set-up never touches columns the run then frees;
+/// the step-local ones but the rates are taken into use once the lattice's
+/// own lists are freed, which keeps them out of the set-up's peak.
 ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<std::string>* warnings = nullptr,
                           const ColumnUse& use = {});
 
