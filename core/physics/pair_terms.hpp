@@ -306,6 +306,12 @@ struct DeltaDiffusion {
     R gdx = 0;
     if constexpr (Corrected)
       for (int d = 0; d < D; ++d) gdx += (f.grho[d][a] + f.grho[d][b]) * geo.dx[d];
+    share(f, a, b, geo, gdx, acc);
+  }
+  /// The pair's share given gdx = (G_a + G_b) . dx (zero uncorrected).
+  template <class R>
+  REEFSPH_PAIR_TERM void share(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& geo, R gdx,
+                               Accumulator<D, R>& acc) const {
     const R vb = f.m[b] / f.rho[b];
     acc.drho += R(delta) * R(h) * R(c0) * vb * geo.F * (R(2) * (f.rho[a] - f.rho[b]) - gdx);
   }
@@ -425,8 +431,7 @@ struct DeltaDiffusionFloatGradients : DeltaDiffusion<D, true> {
                                     Accumulator<D, R>& acc) const {
     R gdx = 0;
     for (int d = 0; d < D; ++d) gdx += (R(f.grho_f[d][a]) + R(f.grho_f[d][b])) * geo.dx[d];
-    const R vb = f.m[b] / f.rho[b];
-    acc.drho += R(this->delta) * R(this->h) * R(this->c0) * vb * geo.F * (R(2) * (f.rho[a] - f.rho[b]) - gdx);
+    this->share(f, a, b, geo, gdx, acc);
   }
 };
 
