@@ -138,9 +138,13 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
   for (std::size_t i = 0; i < pos.size(); ++i) {
     ps.x(0)[i] = pos[i].x();
     ps.x(1)[i] = pos[i].y();
-    const double p = fl.rho0 * fl.g * std::max(0.0, surface[i] - pos[i].y());
-    ps.p()[i] = p;
-    ps.rho()[i] = fl.rho0 + p / (fl.c0 * fl.c0);
+    // The density of the hydrostatic pressure at the particle's depth, and
+    // the pressure eq. (10) gives of that density, as every step then works
+    // it out (equation_of_state): so p is eq. (10) of rho from the first
+    // step on, and a set without a pressure column loses nothing.
+    const double c2 = fl.c0 * fl.c0;
+    ps.rho()[i] = fl.rho0 + fl.rho0 * fl.g * std::max(0.0, surface[i] - pos[i].y()) / c2;
+    if (ps.in_use(ParticleSet<2>::kP)) ps.p()[i] = c2 * (ps.rho()[i] - fl.rho0);
     if (use.half_step) ps.rho_half()[i] = ps.rho()[i];
     ps.m()[i] = (scene.particles.mass == ParticleMass::initial_density ? ps.rho()[i] : fl.rho0) * dp * dp;
     ps.id()[i] = static_cast<ParticleId>(i);
