@@ -143,11 +143,21 @@ void CheckpointWriter::write(const SimState& s, const std::string& local_meta, c
                               "creating /particles");
       // A float column (the lagged density gradient with single-precision
       // pairs) as float; the reader converts it to double, exactly.
+      // The pressure and the mass without columns (eq. (10) of the density,
+      // the uniform mass) as the columns would hold them, so that a file is
+      // the same whichever way the run held them.
       for (int c = 0; c < PS::kNumCarried; ++c)
         if (ps.in_use(c) && ps.narrow(c))
           h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_FLOAT, ps.fcol(c).data(), n, 1, rows, transfer_.get());
         else if (ps.in_use(c))
           h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_DOUBLE, ps.data(c), n, 1, rows, transfer_.get());
+        else if (c == PS::kP || c == PS::kM)
+          h5::write_rows_chunked(g.get(), kColumns[c], H5T_NATIVE_DOUBLE, n, 1, rows, transfer_.get(),
+                                 [&](std::size_t from, std::size_t count, void* out) {
+                                   auto* o = static_cast<double*>(out);
+                                   for (std::size_t i = 0; i < count; ++i)
+                                     o[i] = c == PS::kP ? ps.pressure(from + i) : ps.mass(from + i);
+                                 });
       h5::write_ids(g.get(), ps.id().data(), n, rows, transfer_.get());
     }
     {

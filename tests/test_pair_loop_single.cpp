@@ -282,3 +282,57 @@ TEST(PairLoopSingle, FloatGradientColumnsGiveTheSumsOfTheirValuesInDouble) {
     EXPECT_NE(got, single(dbl, cd, k, delta_plus_terms(), Threading::serial));
   }
 }
+
+// A set without mass and pressure columns (ColumnUse::mass, pressure: every
+// particle weighs the same, the pressure is eq. (10) of the density) gives
+// the sums of the set with the columns, bit for bit: in the staged records
+// (the vector form works eq. (10) out four at a time, the scalar form one),
+// in a crowded cell's double loop and on the reference loop. A uniform mass
+// off by a part in a million (some twenty of float's ulps: the staging
+// rounds the mass to float) moves the sums, and so does, in the double
+// loops, a pressure worked out otherwise than eq. (10) is (c2 rho - c2 rho0
+// rounds differently in double; the staged float of either is the same).
+TEST(PairLoopSingle, UniformMassAndEquationTenPressureGiveTheColumnsSums) {
+  using PS = ParticleSet<2>;
+  const double m0 = kRho0 * kDp * kDp, c2 = kC0 * kC0;
+  for (const bool crowded : {false, true}) {
+    PS cols = crowded ? crowded_cloud() : cloud(9, 60);
+    for (std::size_t i = 0; i < cols.size(); ++i) cols.m()[i] = m0;
+    PS derived = cols;
+    derived.set_uniform_mass(m0);
+    derived.set_equation_of_state(c2, kRho0);
+    ColumnUse use;
+    use.mass = use.pressure = false;
+    derived.use_columns(use);
+    ASSERT_FALSE(derived.in_use(PS::kM) || derived.in_use(PS::kP));
+    EXPECT_EQ(derived.column_bytes(), cols.column_bytes() - 16u);
+    const CellList<2> cc = cells_for(cols), cd = cells_for(derived);
+    const WendlandC2<2> k{kH};
+    const char* where = crowded ? "crowded" : "staged";
+    if (!crowded)
+      for (std::size_t r = 0; r < cd.cells(); ++r) {
+        if (cd.begin(r) == cd.end(r)) continue;
+        for (const bool scalar : {false, true}) {
+          detail::StagedCandidates<2> a, b;
+          ASSERT_TRUE(a.gather<DeltaPlusTerms::inputs>(cc, field_view(cols), r, scalar));
+          ASSERT_TRUE(b.gather<DeltaPlusTerms::inputs>(cd, field_view(derived), r, scalar));
+          ASSERT_EQ(a.n, b.n);
+          for (int c = 0; c < a.n; ++c)
+            for (int e = 0; e < detail::kSFields; ++e)
+              ASSERT_EQ(std::bit_cast<std::uint32_t>(a.rec[c][e]), std::bit_cast<std::uint32_t>(b.rec[c][e]))
+                  << "cell " << r << ", candidate " << c << ", field " << e << (scalar ? ", scalar" : ", vector");
+        }
+      }
+    const Rows got = single(derived, cd, k, delta_plus_terms(), Threading::serial);
+    EXPECT_EQ(got, single(cols, cc, k, delta_plus_terms(), Threading::serial)) << where;
+    EXPECT_EQ(single(derived, cd, k, conventional_terms(), Threading::serial),
+              single(cols, cc, k, conventional_terms(), Threading::serial))
+        << where;
+    if (!crowded) {
+      EXPECT_EQ(reference(derived, k, delta_plus_terms()), reference(cols, k, delta_plus_terms()));
+    }
+    // The columns' values are what the sums read: another mass moves them.
+    derived.set_uniform_mass(m0 * (1.0 + 1e-6));
+    EXPECT_NE(got, single(derived, cd, k, delta_plus_terms(), Threading::serial)) << where;
+  }
+}

@@ -212,25 +212,57 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
 // Single-precision pairs hold the step's rates, shift and density gradients
 // in float: nine columns of 4 bytes instead of 8 (the acceleration, the
 // density rate, the shift, this step's and the step before's gradient), the
-// other ten of delta-plus on the leap-frog in double; on the reference loop
-// (double arithmetic throughout) the gradients stay double.
+// other eight of delta-plus on the leap-frog in double; on the reference
+// loop (double arithmetic throughout) the gradients stay double. Masses of
+// rho0 dp^2 hold no column, and neither does the pressure where the
+// single-precision loop stages it from the density (the cell lists); the
+// double loops keep it, and initial-density masses keep theirs.
 TEST(Simulation, SinglePrecisionHoldsTheRatesTheShiftAndTheGradientsInFloat) {
-  auto bytes = [](const std::string& precision, const std::string& loop = "cells") {
-    const Scene sc =
-        builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus", "scheme.integrator=leap-frog",
-                              "scheme.pair_precision=" + precision, "run.loop=" + loop});
+  using PS = ParticleSet<2>;
+  auto bytes = [](const std::string& precision, const std::string& loop = "cells",
+                  const std::string& mass = "rho0") {
+    const Scene sc = builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus",
+                                           "scheme.integrator=leap-frog", "scheme.pair_precision=" + precision,
+                                           "run.loop=" + loop, "particles.mass=" + mass});
     SerialDomain dom;
     Simulation sim(sc, dom, Threading::serial);
     sim.step();
     const auto& ps = sim.state().particles;
     EXPECT_EQ(ps.narrow_rates(), precision == "single");
     EXPECT_EQ(ps.narrow_gradients(), precision == "single" && loop == "cells");
-    EXPECT_EQ(ps.columns_in_use(), 19);
+    EXPECT_EQ(ps.in_use(PS::kM), mass != "rho0");
+    EXPECT_EQ(ps.in_use(PS::kP), !ps.narrow_gradients());
+    EXPECT_EQ(ps.columns_in_use(), 19 - (ps.in_use(PS::kM) ? 0 : 1) - (ps.in_use(PS::kP) ? 0 : 1));
     return ps.column_bytes();
   };
-  EXPECT_EQ(bytes("double"), 19u * 8u);
-  EXPECT_EQ(bytes("single"), 10u * 8u + 9u * 4u);
-  EXPECT_EQ(bytes("single", "reference"), 14u * 8u + 5u * 4u);
+  EXPECT_EQ(bytes("double"), 18u * 8u);
+  EXPECT_EQ(bytes("double", "cells", "initial-density"), 19u * 8u);
+  EXPECT_EQ(bytes("single"), 8u * 8u + 9u * 4u);
+  EXPECT_EQ(bytes("single", "cells", "initial-density"), 9u * 8u + 9u * 4u);
+  EXPECT_EQ(bytes("single", "reference"), 13u * 8u + 5u * 4u);
+}
+
+// Without the columns, the mass and the pressure a particle reports are the
+// ones the columns would hold, to the bit: rho0 dp^2 (as the lattice weighs
+// a particle) and eq. (10) of the density (as equation_of_state() works it
+// out), after steps that moved every density.
+TEST(Simulation, ParticlesWithoutMassAndPressureColumnsReportTheirValues) {
+  using PS = ParticleSet<2>;
+  const Scene sc = builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus", "particles.mass=rho0"});
+  SerialDomain dom;
+  Simulation sim(sc, dom, Threading::serial);
+  for (int i = 0; i < 3; ++i) sim.step();
+  const auto& ps = sim.state().particles;
+  ASSERT_FALSE(ps.in_use(PS::kM));
+  ASSERT_FALSE(ps.in_use(PS::kP));
+  const double dp = sc.particles.dp, c2 = sc.fluid.c0 * sc.fluid.c0;
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < ps.owned(); ++i) {
+    ASSERT_EQ(ps.mass(i), sc.fluid.rho0 * dp * dp);
+    ASSERT_EQ(ps.pressure(i), c2 * (ps.rho()[i] - sc.fluid.rho0));
+    moved += ps.rho()[i] != sc.fluid.rho0 ? 1 : 0;
+  }
+  EXPECT_GT(moved, ps.owned() / 2);
 }
 
 // The permutation borrows a step-local column of doubles as its scratch;

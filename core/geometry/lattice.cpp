@@ -129,10 +129,14 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
     throw InputError(scene.source + ": particles.dp = " + toml_text(Value(scene.particles.dp)) + " m fills " +
                      std::to_string(pos.size()) + " particles, more than the " +
                      std::to_string(std::numeric_limits<ParticleId>::max()) + " a run can number");
+  if (!use.mass && scene.particles.mass != ParticleMass::rho0)
+    throw std::logic_error("fill_water: initial-density masses differ, a mass column is needed");
   ParticleSet<2> ps;
   ColumnUse carried = use;
   carried.scratch = carried.regularisation = carried.correction = false;
   ps.use_columns(carried);
+  ps.set_uniform_mass(fl.rho0 * dp * dp);
+  ps.set_equation_of_state(fl.c0 * fl.c0, fl.rho0);
   ps.resize(pos.size());
   ps.set_owned(pos.size());
   for (std::size_t i = 0; i < pos.size(); ++i) {
@@ -146,7 +150,8 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
     ps.rho()[i] = fl.rho0 + fl.rho0 * fl.g * std::max(0.0, surface[i] - pos[i].y()) / c2;
     if (ps.in_use(ParticleSet<2>::kP)) ps.p()[i] = c2 * (ps.rho()[i] - fl.rho0);
     if (use.half_step) ps.rho_half()[i] = ps.rho()[i];
-    ps.m()[i] = (scene.particles.mass == ParticleMass::initial_density ? ps.rho()[i] : fl.rho0) * dp * dp;
+    if (ps.in_use(ParticleSet<2>::kM))
+      ps.m()[i] = (scene.particles.mass == ParticleMass::initial_density ? ps.rho()[i] : fl.rho0) * dp * dp;
     ps.id()[i] = static_cast<ParticleId>(i);
   }
   // The lattice's lists freed, then the step-local columns taken into use.

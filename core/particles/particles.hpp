@@ -19,6 +19,11 @@
 ///     pass's results): neither permuted nor sent nor checkpointed.
 /// A scheme allocates only the columns it uses (use_columns()): the others
 /// stay empty, and their spans are empty too, so a pass must not touch them.
+/// Two of the pair inputs can be numbers instead of columns: masses that are
+/// all the same (ColumnUse::mass false, uniform_mass()), and the pressure,
+/// which is eq. (10) of the density at every step (ColumnUse::pressure
+/// false: the single-precision loop works it out as it stages the
+/// candidates). mass() and pressure() read either form.
 ///
 /// With single-precision pairs the step's rates and shift (acceleration,
 /// density rate, particle shift) are held in float (ColumnUse::narrow_rates,
@@ -63,6 +68,8 @@ struct ColumnUse {
   bool correction = true;         // the corrected-gradient matrix (the gradient correction)
   bool narrow_rates = false;      // the rates and the shift in float (single-precision pairs)
   bool narrow_gradients = false;  // the density gradients in float (single-precision pairs on the cell lists)
+  bool mass = true;               // kM, each particle's mass; false: every one weighs uniform_mass()
+  bool pressure = true;           // kP; false: eq. (10) of the density wherever p is read (pressure())
 };
 
 /// One column in double or in float (ParticleSet::rate), written
@@ -110,8 +117,8 @@ class ParticleSet {
     kNumCarried = kAcc  // columns [0, kNumCarried) are a particle's state
   };
 
-  /// Keep the optional columns `use` names and free the others (the pair
-  /// inputs and the rates are always in use). A column taken into use is
+  /// Keep the optional columns `use` names and free the others (positions,
+  /// velocities, density and the rates are always in use). A column taken into use is
   /// sized to size(), its new entries zero. Every column is in use until
   /// this is called.
   void use_columns(const ColumnUse& use) {
@@ -121,6 +128,8 @@ class ParticleSet {
     auto set = [&](int first, int last, bool u) {
       for (int c = first; c < last; ++c) in_use_[c] = u;
     };
+    set(kP, kP + 1, use.pressure);
+    set(kM, kM + 1, use.mass);
     set(kVHalf, kRhoHalf + 1, use.half_step);
     set(kGradLag, kGradLag + D, use.lagged_gradient);
     set(kWork, kWork + 1, use.scratch);
@@ -291,6 +300,25 @@ class ParticleSet {
   std::span<ParticleId> id() { return id_; }
   std::span<const ParticleId> id() const { return id_; }
 
+  /// Every particle's mass where the set holds no mass column.
+  void set_uniform_mass(double m0) { m0_ = m0; }
+  double uniform_mass() const { return m0_; }
+  /// Eq. (10), p = c2 (rho - rho0): how pressure() works p out where the
+  /// set holds no pressure column.
+  void set_equation_of_state(double c2, double rho0) {
+    c2_ = c2;
+    rho0_ = rho0;
+  }
+  double eos_c2() const { return c2_; }
+  double eos_rho0() const { return rho0_; }
+  /// Particle i's mass and pressure, from their columns or, where a column
+  /// is not in use, the uniform mass and eq. (10) of the density: p is
+  /// eq. (10) of rho at every step (the lattice sets it so, and
+  /// equation_of_state() after every change of rho), so either gives the
+  /// same bits.
+  double mass(std::size_t i) const { return in_use_[kM] ? cols_[kM][i] : m0_; }
+  double pressure(std::size_t i) const { return in_use_[kP] ? cols_[kP][i] : c2_ * (cols_[kRho][i] - rho0_); }
+
   /// One particle as packed_width() doubles: every carried column in use
   /// (a float one widened, exactly), then the id (exactly).
   int packed_width() const {
@@ -418,6 +446,8 @@ class ParticleSet {
   }
   std::vector<ParticleId> id_;
   std::size_t owned_ = 0;
+  double m0_ = 0.0;              // the uniform mass, without a mass column
+  double c2_ = 0.0, rho0_ = 0.0;  // eq. (10), without a pressure column
 };
 
 }  // namespace reefsph

@@ -373,8 +373,11 @@ FieldView<D> field_view(const ParticleSet<D>& ps) {
     f.v[d] = ps.v(d).data();
   }
   f.rho = ps.rho().data();
-  f.p = ps.p().data();
-  f.m = ps.m().data();
+  f.p = ps.in_use(ParticleSet<D>::kP) ? ps.p().data() : nullptr;
+  f.m = ps.in_use(ParticleSet<D>::kM) ? ps.m().data() : nullptr;
+  f.m0 = ps.uniform_mass();
+  f.c2 = ps.eos_c2();
+  f.rho0 = ps.eos_rho0();
   view_gradients(f, ps, ParticleSet<D>::kGradRho);
   for (int k = 0; k < D * (D + 1) / 2; ++k) f.L[k] = ps.corr(k).data();
   return f;

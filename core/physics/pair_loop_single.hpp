@@ -119,14 +119,30 @@ struct StagedCandidates {
     else
       return 0.0f;
   }
+  /// Particle i's pressure and mass in float (from their columns, or eq.
+  /// (10) of the density and the uniform mass: FieldView::pressure(), mass()).
+  template <unsigned Inputs>
+  static float pressure(const FieldView<D>& f, std::uint32_t i) {
+    if constexpr ((Inputs & kInP) != 0)
+      return static_cast<float>(f.pressure(static_cast<int>(i)));
+    else
+      return 0.0f;
+  }
+  template <unsigned Inputs>
+  static float mass(const FieldView<D>& f, std::uint32_t i) {
+    if constexpr ((Inputs & kInM) != 0)
+      return static_cast<float>(f.mass(static_cast<int>(i)));
+    else
+      return 0.0f;
+  }
   /// Particle i's record, one float at a time (the reference).
   template <unsigned Inputs>
   static void record(const FieldView<D>& f, std::uint32_t i, float* e) {
     e[kSV] = field<Inputs, kInV>(f.v[0], i);
     e[kSV + 1] = field<Inputs, kInV>(f.v[1], i);
     e[kSRho] = field<Inputs, kInRho>(f.rho, i);
-    e[kSP] = field<Inputs, kInP>(f.p, i);
-    e[kSM] = field<Inputs, kInM>(f.m, i);
+    e[kSP] = pressure<Inputs>(f, i);
+    e[kSM] = mass<Inputs>(f, i);
     e[kSGrho] = gradient<Inputs>(f, 0, i);
     e[kSGrho + 1] = gradient<Inputs>(f, 1, i);
     e[7] = 0.0f;
@@ -138,6 +154,26 @@ struct StagedCandidates {
   static __m128 four(const double* c, std::uint32_t i) {
     if constexpr ((Inputs & In) != 0)
       return _mm256_cvtpd_ps(_mm256_loadu_pd(c + i));
+    else
+      return _mm_setzero_ps();
+  }
+  /// The pressure of four particles in float: the column's, or eq. (10) of
+  /// their densities, four at a time as equation_of_state() computes one.
+  template <unsigned Inputs>
+  static __m128 four_pressures(const FieldView<D>& f, std::uint32_t i) {
+    if constexpr ((Inputs & kInP) != 0) {
+      if (f.p) return _mm256_cvtpd_ps(_mm256_loadu_pd(f.p + i));
+      const __m256d rho = _mm256_loadu_pd(f.rho + i);
+      return _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_set1_pd(f.c2), _mm256_sub_pd(rho, _mm256_set1_pd(f.rho0))));
+    } else {
+      return _mm_setzero_ps();
+    }
+  }
+  /// The mass of four particles in float: the column's, or the uniform mass.
+  template <unsigned Inputs>
+  static __m128 four_masses(const FieldView<D>& f, std::uint32_t i) {
+    if constexpr ((Inputs & kInM) != 0)
+      return f.m ? _mm256_cvtpd_ps(_mm256_loadu_pd(f.m + i)) : _mm_set1_ps(static_cast<float>(f.m0));
     else
       return _mm_setzero_ps();
   }
@@ -158,8 +194,8 @@ struct StagedCandidates {
     for (; i + 4 <= len; i += 4) {
       const std::uint32_t b = b0 + static_cast<std::uint32_t>(i);
       __m128 lo0 = four<Inputs, kInV>(f.v[0], b), lo1 = four<Inputs, kInV>(f.v[1], b);
-      __m128 lo2 = four<Inputs, kInRho>(f.rho, b), lo3 = four<Inputs, kInP>(f.p, b);
-      __m128 hi0 = four<Inputs, kInM>(f.m, b), hi1 = four_gradients<Inputs>(f, 0, b);
+      __m128 lo2 = four<Inputs, kInRho>(f.rho, b), lo3 = four_pressures<Inputs>(f, b);
+      __m128 hi0 = four_masses<Inputs>(f, b), hi1 = four_gradients<Inputs>(f, 0, b);
       __m128 hi2 = four_gradients<Inputs>(f, 1, b), hi3 = _mm_setzero_ps();
       _MM_TRANSPOSE4_PS(lo0, lo1, lo2, lo3);
       _MM_TRANSPOSE4_PS(hi0, hi1, hi2, hi3);

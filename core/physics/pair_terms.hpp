@@ -35,6 +35,7 @@
 
 #include <algorithm>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include "core/geometry/vec.hpp"
@@ -57,11 +58,31 @@ struct FieldView {
   const R* x[D];
   const R* v[D];
   const R* rho;
-  const R* p;
-  const R* m;
+  const R* p;  // null where the set holds no pressure column: eq. (10) of rho, pressure()
+  const R* m;  // null where every particle weighs the same: m0, mass()
   const R* grho[D];             // renormalised density gradient (DeltaDiffusion with the Antuono correction)
   const R* L[D * (D + 1) / 2];  // corrected-gradient matrix (PressureCorrected), entries as kSym
   const float* grho_f[D];       // grho in float, grho null, when its columns are (single-precision pairs)
+  R m0;                         // every particle's mass, where m is null
+  R c2, rho0;                   // eq. (10), p = c2 (rho - rho0), where p is null
+
+  /// Particle b's mass and pressure, as the terms read them: the columns'
+  /// values, or the uniform mass and eq. (10) of the density (the values the
+  /// columns would hold, to the bit: equation_of_state() computes p alike).
+  /// A float view is a cell's staged candidates, which always carry both
+  /// (StagedCandidates fills them), so it reads them without a test.
+  REEFSPH_PAIR_TERM R mass(int b) const {
+    if constexpr (std::is_same_v<R, float>)
+      return m[b];
+    else
+      return m ? m[b] : m0;
+  }
+  REEFSPH_PAIR_TERM R pressure(int b) const {
+    if constexpr (std::is_same_v<R, float>)
+      return p[b];
+    else
+      return p ? p[b] : c2 * (rho[b] - rho0);
+  }
 };
 
 /// Geometry of one pair, computed once by the loop and shared by all terms.
@@ -112,7 +133,7 @@ struct PressureEnergyConsistent {
   template <class R>
   REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
                                     Accumulator<D, R>& acc) const {
-    const R s = -f.m[b] * (f.p[a] + f.p[b]) / (f.rho[a] * f.rho[b]) * g.F;
+    const R s = -f.mass(b) * (f.pressure(a) + f.pressure(b)) / (f.rho[a] * f.rho[b]) * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
   }
 };
@@ -152,7 +173,7 @@ struct PressureCorrected {
   template <class R>
   REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
                                     Accumulator<D, R>& acc) const {
-    const R s = R(-0.5) * f.m[b] * (f.p[a] + f.p[b]) / (f.rho[a] * f.rho[b]) * g.F;
+    const R s = R(-0.5) * f.mass(b) * (f.pressure(a) + f.pressure(b)) / (f.rho[a] * f.rho[b]) * g.F;
     R ldx[D];
     pair_matrix_times_dx(f, a, b, g, ldx);
     for (int i = 0; i < D; ++i) acc.a[i] += s * ldx[i];
@@ -177,7 +198,7 @@ struct ContinuityCorrected {
     pair_matrix_times_dx(f, a, b, g, ldx);
     R rv = 0;
     for (int i = 0; i < D; ++i) rv += ldx[i] * (f.v[i][a] - f.v[i][b]);
-    acc.drho += R(0.5) * f.m[b] * rv * g.F;
+    acc.drho += R(0.5) * f.mass(b) * rv * g.F;
   }
 };
 
@@ -190,7 +211,7 @@ struct PressureSymmetric {
   template <class R>
   REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
                                     Accumulator<D, R>& acc) const {
-    const R s = -f.m[b] * (f.p[a] / (f.rho[a] * f.rho[a]) + f.p[b] / (f.rho[b] * f.rho[b])) * g.F;
+    const R s = -f.mass(b) * (f.pressure(a) / (f.rho[a] * f.rho[a]) + f.pressure(b) / (f.rho[b] * f.rho[b])) * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
   }
 };
@@ -214,7 +235,7 @@ struct ArtificialViscosity {
     // loops over pairs vectorise.
     const R phi = R(h) * std::min(rv, R(0)) / (g.r2 + R(eta2));
     const R pi_ab = R(beta) * phi * phi / (R(0.5) * (f.rho[a] + f.rho[b]));
-    const R s = -f.m[b] * pi_ab * g.F;
+    const R s = -f.mass(b) * pi_ab * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
   }
 };
@@ -236,7 +257,7 @@ struct LaminarViscosity {
     R rv = 0;
     for (int d = 0; d < D; ++d) rv += g.dx[d] * (f.v[d][a] - f.v[d][b]);
     const R pi_ab = R(-xi) / (f.rho[a] * f.rho[b]) * R(2.0 * mu) * rv / (g.r2 + R(eta2));
-    const R s = -f.m[b] * pi_ab * g.F;
+    const R s = -f.mass(b) * pi_ab * g.F;
     for (int d = 0; d < D; ++d) acc.a[d] += s * g.dx[d];
   }
 };
@@ -252,7 +273,7 @@ struct Continuity {
                                     Accumulator<D, R>& acc) const {
     R rv = 0;
     for (int d = 0; d < D; ++d) rv += g.dx[d] * (f.v[d][a] - f.v[d][b]);
-    acc.drho += f.m[b] * rv * g.F;
+    acc.drho += f.mass(b) * rv * g.F;
   }
 };
 
@@ -276,7 +297,7 @@ struct DensityDiffusion {
     R gr = 0;
     for (int d = 0; d < D; ++d) gr += R(g[d]) * geo.dx[d];
     const R drho_h = R(rho0) * gr / R(c0 * c0);
-    const R vb = f.m[b] / f.rho[b];
+    const R vb = f.mass(b) / f.rho[b];
     acc.drho += R(delta) * R(h) * R(c0) * R(2) * vb * geo.F * ((f.rho[a] - f.rho[b]) - drho_h);
   }
 };
@@ -312,7 +333,7 @@ struct DeltaDiffusion {
   template <class R>
   REEFSPH_PAIR_TERM void share(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& geo, R gdx,
                                Accumulator<D, R>& acc) const {
-    const R vb = f.m[b] / f.rho[b];
+    const R vb = f.mass(b) / f.rho[b];
     acc.drho += R(delta) * R(h) * R(c0) * vb * geo.F * (R(2) * (f.rho[a] - f.rho[b]) - gdx);
   }
 };
@@ -328,7 +349,7 @@ struct RenormalisationSums {
   template <class R>
   REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int a, int b, const PairGeom<D, R>& g,
                                     Accumulator<D, R>& acc) const {
-    const R vb = f.m[b] / f.rho[b];
+    const R vb = f.mass(b) / f.rho[b];
     const R vf = vb * g.F;  // grad_a W_ab V_b = vf dx
     int k = 0;
     for (int i = 0; i < D; ++i)
@@ -354,7 +375,7 @@ struct AntiClusteringSum {
   template <class R>
   REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int, int b, const PairGeom<D, R>& g,
                                     Accumulator<D, R>& acc) const {
-    const R vf = f.m[b] / f.rho[b] * g.F;
+    const R vf = f.mass(b) / f.rho[b] * g.F;
     const R q = g.W * R(inv_wdp), q2 = q * q;
     for (int d = 0; d < D; ++d) acc.gt[d] += q2 * q2 * vf * g.dx[d];
   }
@@ -369,8 +390,8 @@ struct ShepardSums {
   template <class R>
   REEFSPH_PAIR_TERM void operator()(const FieldView<D, R>& f, int, int b, const PairGeom<D, R>& g,
                                     Accumulator<D, R>& acc) const {
-    acc.num += f.m[b] * g.W;
-    acc.den += f.m[b] / f.rho[b] * g.W;
+    acc.num += f.mass(b) * g.W;
+    acc.den += f.mass(b) / f.rho[b] * g.W;
   }
 };
 
@@ -393,8 +414,8 @@ struct HydrostaticShepardSums {
                                     Accumulator<D, R>& acc) const {
     R gr = 0;
     for (int d = 0; d < D; ++d) gr += R(g[d]) * geo.dx[d];
-    const R vw = f.m[b] / f.rho[b] * geo.W;
-    acc.num += f.m[b] * geo.W + vw * R(rho0) * gr / R(c0 * c0);
+    const R vw = f.mass(b) / f.rho[b] * geo.W;
+    acc.num += f.mass(b) * geo.W + vw * R(rho0) * gr / R(c0 * c0);
     acc.den += vw;
   }
 };

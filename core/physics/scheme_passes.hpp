@@ -86,9 +86,12 @@ void for_owned(StepContext& ctx, Fn&& fn) {
   for (long i = 0; i < n; ++i) fn(static_cast<std::size_t>(i));
 }
 
-/// Eq. (10): p = c0^2 (rho - rho0), for owned particles.
+/// Eq. (10): p = c0^2 (rho - rho0), for owned particles; nothing to do
+/// where the set holds no pressure column (ParticleSet::pressure() works it
+/// out as it is read, by this expression).
 inline void equation_of_state(StepContext& ctx) {
   PS& ps = ctx.state.particles;
+  if (!ps.in_use(PS::kP)) return;
   const double c2 = ctx.scene.fluid.c0 * ctx.scene.fluid.c0, rho0 = ctx.scene.fluid.rho0;
   auto rho = ps.rho();
   auto p = ps.p();
@@ -111,7 +114,7 @@ void shepard(StepContext& ctx, const Kernel& k) {
   for_owned(ctx, [&](std::size_t i) { rho[i] = work[i]; });
   equation_of_state(ctx);
   static constexpr std::array<int, 2> cols{PS::kRho, PS::kP};
-  ctx.domain.refresh_halo(ps, cols);
+  ctx.domain.refresh_halo(ps, std::span<const int>(cols).first(ps.in_use(PS::kP) ? 2 : 1));
 }
 
 inline bool shepard_due(const StepContext& ctx) {

@@ -76,8 +76,8 @@ class ImageSummer {
       L_.v[d][0] = f.v[d][a];
     }
     L_.rho[0] = f.rho[a];
-    L_.p[0] = f.p[a];
-    L_.m[0] = f.m[a];
+    L_.p[0] = f.pressure(static_cast<int>(a));
+    L_.m[0] = f.mass(static_cast<int>(a));
     for (double& z : L_.zero) z = 0.0;
     // The corrected-gradient matrix where the scheme has one (its columns are
     // empty otherwise): the identity in its place.
@@ -108,9 +108,9 @@ class ImageSummer {
     L_.x[1][j] = xi.y();
     L_.v[0][j] = vi.x();
     L_.v[1][j] = vi.y();
-    L_.p[j] = f_.p[b] + head;
+    L_.p[j] = f_.pressure(static_cast<int>(b)) + head;
     L_.rho[j] = f_.rho[b] + head * inv_c2_;
-    L_.m[j] = f_.m[b];
+    L_.m[j] = f_.mass(static_cast<int>(b));
     for (int k = 0; k < 3; ++k) L_.corr[k][j] = L_.corr[k][0];
     idx_[n_] = static_cast<std::uint32_t>(j);
     r2s_[n_++] = r2;
@@ -137,7 +137,10 @@ class ImageSummer {
                           L_.m,
                           {L_.zero, L_.zero},
                           {L_.corr[0], L_.corr[1], L_.corr[2]},
-                          {nullptr, nullptr}};
+                          {nullptr, nullptr},
+                          0.0,
+                          0.0,
+                          0.0};  // the mass and pressure columns are local: no uniform mass, no eq. (10)
     sum_.add(lf, 0, idx_, F_, W_, n_, terms_);
     n_ = 0;
   }

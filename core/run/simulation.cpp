@@ -33,10 +33,28 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
   use.narrow_rates = scene_.scheme.pair_precision == PairPrecision::single;
   // The reference loop is double throughout and reads the gradients as such.
   use.narrow_gradients = use.narrow_rates && scene_.run.loop != PairLoopKind::reference;
-  if (restored)
+  // Masses of rho0 dp^2 are one number, not a column. The pressure is
+  // eq. (10) of the density, worked out where it is read: the
+  // single-precision loop does it as it stages a cell's candidates, at no
+  // cost a pair; the double loops keep the column (a pair would pay a
+  // subtraction and a product for each neighbour's pressure).
+  const double m0 = scene_.fluid.rho0 * scene_.particles.dp * scene_.particles.dp;
+  use.mass = scene_.particles.mass != ParticleMass::rho0;
+  use.pressure = !use.narrow_gradients;
+  if (restored) {
     state_ = std::move(*restored);
-  else
+    auto& ps = state_.particles;
+    ps.set_uniform_mass(m0);
+    ps.set_equation_of_state(scene_.fluid.c0 * scene_.fluid.c0, scene_.fluid.rho0);
+    if (!use.mass)
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.m()[i] != m0)
+          throw std::runtime_error("the checkpoint's particle " + std::to_string(ps.id()[i]) + " weighs " +
+                                   toml_text(Value(ps.m()[i])) + " kg, not the scene's rho0 dp^2 = " +
+                                   toml_text(Value(m0)) + " kg");
+  } else {
     state_.particles = fill_water(scene_, walls_, &warnings_, use);
+  }
   // A checkpoint holds the carried columns its scheme used; the scene a run
   // resumes is the one that wrote it (load_resume_point checks), so a
   // carried column the scheme needs is there.
@@ -270,7 +288,7 @@ Diagnostics Simulation::diagnostics() {
     if (cells_.begin(r) == cells_.end(r)) continue;
     double* acc = column_sums_.data() + static_cast<std::size_t>(cells_.cell_coords(r)[0]) * kDiagnosticSums;
     for (auto i = cells_.begin(r); i < cells_.end(r); ++i) {
-      const double m = ps.m()[i], u = ps.v(0)[i], w = ps.v(1)[i], rho = ps.rho()[i];
+      const double m = ps.mass(i), u = ps.v(0)[i], w = ps.v(1)[i], rho = ps.rho()[i];
       acc[0] += m;
       acc[1] += m * u;
       acc[2] += m * w;

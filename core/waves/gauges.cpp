@@ -14,7 +14,7 @@ double fluid_fraction(const ParticleSet<2>& ps, const CellList<2>& cells, const 
     cells.for_each_in(static_cast<std::size_t>(nb), [&](std::uint32_t b) {
       const double dx = p.x() - ps.x(0)[b], dy = p.y() - ps.x(1)[b];
       const double r2 = dx * dx + dy * dy;
-      if (r2 < s2) f += ps.m()[b] / ps.rho()[b] * k.W(std::sqrt(r2));
+      if (r2 < s2) f += ps.mass(b) / ps.rho()[b] * k.W(std::sqrt(r2));
     });
   }
   return f;
