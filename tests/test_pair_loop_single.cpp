@@ -253,33 +253,46 @@ TEST(PairLoopSingle, CrowdedStencilRunsTheDoubleLoop) {
       ASSERT_NEAR(got[a][c], ref[a][c], 1e-9 * (std::abs(ref[a][c]) + 1.0)) << kNames[c] << " of particle " << a;
 }
 
-// Density gradients held in float columns (ColumnUse::narrow_gradients, as
-// single-precision runs hold them) give the sums of the same gradients held
-// in double, rounded to float, bit for bit: the staging rounds the double
-// ones to the same floats, and a crowded cell's double loop reads the float
-// columns (a gradient read from the wrong column or particle, or not at all,
-// moves the density rate by its whole diffusion share).
+// Density gradients and masses held in float columns
+// (ColumnUse::narrow_gradients, narrow_mass, as single-precision runs hold
+// them) give the sums of the same values held in double, rounded to float,
+// bit for bit: the staging rounds the double ones to the same floats, and a
+// crowded cell's double loop reads the float columns (a gradient read from
+// the wrong column or particle, or not at all, moves the density rate by its
+// whole diffusion share; masses read as one, by a tenth).
 TEST(PairLoopSingle, FloatGradientColumnsGiveTheSumsOfTheirValuesInDouble) {
   using PS = ParticleSet<2>;
   for (const bool crowded : {false, true}) {
     PS dbl = crowded ? crowded_cloud() : cloud(8, 60);
-    for (std::size_t i = 0; i < dbl.size(); ++i)
+    for (std::size_t i = 0; i < dbl.size(); ++i) {
       for (int d = 0; d < 2; ++d) dbl.grad_rho(d)[i] = static_cast<float>(dbl.grad_rho(d)[i]);
+      dbl.m()[i] = static_cast<float>(dbl.m()[i]);
+    }
     PS nar = dbl;
     ColumnUse use;
-    use.narrow_gradients = true;
-    nar.use_columns(use);  // the gradients kept, converted
-    ASSERT_TRUE(nar.narrow(PS::kGradRho) && nar.narrow(PS::kGradLag + 1));
-    for (std::size_t i = 0; i < dbl.size(); ++i) ASSERT_EQ(nar.value(PS::kGradRho + 1, i), dbl.grad_rho(1)[i]);
+    use.narrow_gradients = use.narrow_mass = true;
+    nar.use_columns(use);  // the gradients and the masses kept, converted
+    ASSERT_TRUE(nar.narrow(PS::kGradRho) && nar.narrow(PS::kGradLag + 1) && nar.narrow(PS::kM));
+    for (std::size_t i = 0; i < dbl.size(); ++i) {
+      ASSERT_EQ(nar.value(PS::kGradRho + 1, i), dbl.grad_rho(1)[i]);
+      ASSERT_EQ(nar.mass(i), dbl.m()[i]);
+    }
     const CellList<2> cd = cells_for(dbl), cn = cells_for(nar);
     const WendlandC2<2> k{kH};
     const Rows got = single(nar, cn, k, delta_plus_terms(), Threading::serial);
     EXPECT_EQ(got, single(dbl, cd, k, delta_plus_terms(), Threading::serial)) << (crowded ? "crowded" : "staged");
+    EXPECT_EQ(single(nar, cn, k, conventional_terms(), Threading::serial),
+              single(dbl, cd, k, conventional_terms(), Threading::serial))
+        << (crowded ? "crowded" : "staged");
     // The diffusion's share is there to be lost: without the gradients the
-    // sums differ.
-    for (std::size_t i = 0; i < dbl.size(); ++i)
+    // sums differ; and so they do with the masses read as one.
+    PS same_mass = dbl;
+    for (std::size_t i = 0; i < dbl.size(); ++i) {
       for (int d = 0; d < 2; ++d) dbl.grad_rho(d)[i] = 0.0;
+      same_mass.m()[i] = kRho0 * kDp * kDp;
+    }
     EXPECT_NE(got, single(dbl, cd, k, delta_plus_terms(), Threading::serial));
+    EXPECT_NE(got, single(same_mass, cells_for(same_mass), k, delta_plus_terms(), Threading::serial));
   }
 }
 

@@ -161,7 +161,9 @@ TEST(Simulation, LeapFrogAntuonoDiffusionVanishesOnHydrostatics) {
 }
 
 TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
-  // Always: the 7 pair inputs (x, v, rho, p, m) and the 3 rates (acc,
+  // Always: the pair inputs (x, v, rho, p, m: 7, less the pressure where the
+  // single-precision loop works it out from the density, and the mass where
+  // it does and every particle weighs rho0 dp^2) and the 3 rates (acc,
   // drho). The leap-frog (conventional scheme) carries its half-step
   // velocity and density (3); the Shepard filter (the improved scheme's
   // default) needs a scratch column (1); particle regularisation
@@ -180,7 +182,10 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
     const bool leap_frog = sc.scheme.integrator == IntegratorKind::leap_frog;
     EXPECT_EQ(ps.in_use(PS::kVHalf), leap_frog);
     const bool lagged = leap_frog && sc.scheme.density_diffusion == DiffusionKind::antuono;
-    EXPECT_EQ(ps.packed_width(), (leap_frog ? 11 : 8) + (lagged ? 2 : 0));  // carried columns and the id
+    const bool pressure = ps.in_use(PS::kP), mass = pressure || sc.particles.mass != ParticleMass::rho0;
+    EXPECT_EQ(ps.in_use(PS::kM), mass);
+    // Carried columns and the id.
+    EXPECT_EQ(ps.packed_width(), 6 + (pressure ? 1 : 0) + (mass ? 1 : 0) + (leap_frog ? 3 : 0) + (lagged ? 2 : 0));
     EXPECT_EQ(ps.work().size(), sc.scheme.shepard_interval > 0 ? ps.size() : 0u);
     const std::size_t gradients = ps.narrow(PS::kGradRho) ? ps.fcol(PS::kGradRho).size() : ps.grad_rho(0).size();
     EXPECT_EQ(gradients, sc.scheme.regularises() ? ps.size() : 0u);
@@ -195,8 +200,9 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
   EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.gradient_correction=all"}, corrected), 17);
   // Delta-plus with the leap-frog: its half-step columns, and no recorded
   // pairs, which the estimate of a run's peak leaves out (2 bytes a pair).
-  // With Antuono's diffusion it carries the step before's density gradient too (2).
-  EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.integrator=leap-frog"}, leap_frog), 19);
+  // With Antuono's diffusion it carries the step before's density gradient
+  // too (2); its pairs in single precision, it holds no pressure column.
+  EXPECT_EQ(columns({"scheme.name=delta-plus", "scheme.integrator=leap-frog"}, leap_frog), 18);
   const double h = 2.0, pairs = 2.0 * pairs_per_particle(h);
   const std::string kernel = "particles.h_over_dp=2";
   EXPECT_LT(pair_and_image_bytes_per_particle(
@@ -213,33 +219,33 @@ TEST(Simulation, SchemesAllocateOnlyTheColumnsTheyUse) {
 // in float: nine columns of 4 bytes instead of 8 (the acceleration, the
 // density rate, the shift, this step's and the step before's gradient), the
 // other eight of delta-plus on the leap-frog in double; on the reference
-// loop (double arithmetic throughout) the gradients stay double. Masses of
-// rho0 dp^2 hold no column, and neither does the pressure where the
-// single-precision loop stages it from the density (the cell lists); the
-// double loops keep it, and initial-density masses keep theirs.
+// loop (double arithmetic throughout) the gradients stay double. Where the
+// single-precision loop stages the candidates (the cell lists) the pressure
+// holds no column, masses of rho0 dp^2 none either, and initial-density
+// masses a column of floats; the double loops keep both columns in double.
 TEST(Simulation, SinglePrecisionHoldsTheRatesTheShiftAndTheGradientsInFloat) {
   using PS = ParticleSet<2>;
-  auto bytes = [](const std::string& precision, const std::string& loop = "cells",
-                  const std::string& mass = "rho0") {
-    const Scene sc = builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus",
-                                           "scheme.integrator=leap-frog", "scheme.pair_precision=" + precision,
-                                           "run.loop=" + loop, "particles.mass=" + mass});
+  auto bytes = [](const std::string& precision, const std::string& loop = "cells", const std::string& mass = "rho0") {
+    const Scene sc =
+        builtin("dam-break", {"particles.dp=0.0146", "scheme.name=delta-plus", "scheme.integrator=leap-frog",
+                              "scheme.pair_precision=" + precision, "run.loop=" + loop, "particles.mass=" + mass});
     SerialDomain dom;
     Simulation sim(sc, dom, Threading::serial);
     sim.step();
     const auto& ps = sim.state().particles;
     EXPECT_EQ(ps.narrow_rates(), precision == "single");
     EXPECT_EQ(ps.narrow_gradients(), precision == "single" && loop == "cells");
-    EXPECT_EQ(ps.in_use(PS::kM), mass != "rho0");
+    EXPECT_EQ(ps.in_use(PS::kM), mass != "rho0" || !ps.narrow_gradients());
+    EXPECT_EQ(ps.narrow(PS::kM), ps.narrow_gradients());
     EXPECT_EQ(ps.in_use(PS::kP), !ps.narrow_gradients());
     EXPECT_EQ(ps.columns_in_use(), 19 - (ps.in_use(PS::kM) ? 0 : 1) - (ps.in_use(PS::kP) ? 0 : 1));
     return ps.column_bytes();
   };
-  EXPECT_EQ(bytes("double"), 18u * 8u);
+  EXPECT_EQ(bytes("double"), 19u * 8u);
   EXPECT_EQ(bytes("double", "cells", "initial-density"), 19u * 8u);
   EXPECT_EQ(bytes("single"), 8u * 8u + 9u * 4u);
-  EXPECT_EQ(bytes("single", "cells", "initial-density"), 9u * 8u + 9u * 4u);
-  EXPECT_EQ(bytes("single", "reference"), 13u * 8u + 5u * 4u);
+  EXPECT_EQ(bytes("single", "cells", "initial-density"), 8u * 8u + 10u * 4u);
+  EXPECT_EQ(bytes("single", "reference"), 14u * 8u + 5u * 4u);
 }
 
 // Without the columns, the mass and the pressure a particle reports are the

@@ -151,7 +151,8 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
     if (ps.in_use(ParticleSet<2>::kP)) ps.p()[i] = c2 * (ps.rho()[i] - fl.rho0);
     if (use.half_step) ps.rho_half()[i] = ps.rho()[i];
     if (ps.in_use(ParticleSet<2>::kM))
-      ps.m()[i] = (scene.particles.mass == ParticleMass::initial_density ? ps.rho()[i] : fl.rho0) * dp * dp;
+      ps.set_value(ParticleSet<2>::kM, i,
+                   (scene.particles.mass == ParticleMass::initial_density ? ps.rho()[i] : fl.rho0) * dp * dp);
     ps.id()[i] = static_cast<ParticleId>(i);
   }
   // The lattice's lists freed, then the step-local columns taken into use.

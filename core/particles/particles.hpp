@@ -32,7 +32,10 @@
 /// rate to the shares' 1e-6. The density gradients, this step's and the
 /// step before's, are float too (ColumnUse::narrow_gradients): the
 /// single-precision loop reads them rounded to float, so storing them
-/// rounded changes no result. Code that runs in both precisions writes them
+/// rounded changes no result. So is the mass (ColumnUse::narrow_mass, where
+/// masses differ): the staging rounds it to float; the wall images, a
+/// crowded cell's double loop and the gauges read the float, 6e-8 of a
+/// mass from the double it was rounded from. Code that runs in both precisions writes them
 /// through rate(), loops over every particle with_rate_type(), and reads
 /// them with value(); acc(), drho(), shift() and grad_rho() are the double
 /// columns alone.
@@ -68,6 +71,7 @@ struct ColumnUse {
   bool correction = true;         // the corrected-gradient matrix (the gradient correction)
   bool narrow_rates = false;      // the rates and the shift in float (single-precision pairs)
   bool narrow_gradients = false;  // the density gradients in float (single-precision pairs on the cell lists)
+  bool narrow_mass = false;       // the mass column in float (single-precision pairs on the cell lists)
   bool mass = true;               // kM, each particle's mass; false: every one weighs uniform_mass()
   bool pressure = true;           // kP; false: eq. (10) of the density wherever p is read (pressure())
 };
@@ -137,6 +141,7 @@ class ParticleSet {
     set(kCorr, kNumColumns, use.correction);
     narrow_ = use.narrow_rates;
     narrow_grad_ = use.narrow_gradients;
+    narrow_mass_ = use.narrow_mass;
     for (int c = 0; c < kNumColumns; ++c) {
       const bool as_double = in_use_[c] && !narrow(c), as_float = in_use_[c] && narrow(c);
       // A column kept in use keeps its values, converted when its type
@@ -175,10 +180,11 @@ class ParticleSet {
   }
   bool in_use(int c) const { return in_use_[c]; }
   /// Column c is held in float (the rates and the shift with narrow_rates,
-  /// the density gradients with narrow_gradients).
+  /// the density gradients with narrow_gradients, the mass with narrow_mass).
   bool narrow(int c) const {
     return (narrow_ && ((c >= kAcc && c <= kDrho) || (c >= kShift && c < kShift + D))) ||
-           (narrow_grad_ && ((c >= kGradLag && c < kGradLag + D) || (c >= kGradRho && c < kGradRho + D)));
+           (narrow_grad_ && ((c >= kGradLag && c < kGradLag + D) || (c >= kGradRho && c < kGradRho + D))) ||
+           (narrow_mass_ && c == kM);
   }
   bool narrow_rates() const { return narrow_; }
   bool narrow_gradients() const { return narrow_grad_; }
@@ -316,7 +322,7 @@ class ParticleSet {
   /// eq. (10) of rho at every step (the lattice sets it so, and
   /// equation_of_state() after every change of rho), so either gives the
   /// same bits.
-  double mass(std::size_t i) const { return in_use_[kM] ? cols_[kM][i] : m0_; }
+  double mass(std::size_t i) const { return in_use_[kM] ? value(kM, i) : m0_; }
   double pressure(std::size_t i) const { return in_use_[kP] ? cols_[kP][i] : c2_ * (cols_[kRho][i] - rho0_); }
 
   /// One particle as packed_width() doubles: every carried column in use
@@ -436,6 +442,7 @@ class ParticleSet {
   std::array<bool, kNumColumns> in_use_ = make_all_in_use();
   bool narrow_ = false;
   bool narrow_grad_ = false;
+  bool narrow_mass_ = false;
   int scratch_ = kAcc;                      // the column permute() borrows, or -1: in place
   std::vector<std::uint64_t> cycle_start_;  // in place: the first index of each cycle, one bit a particle
   std::vector<std::uint64_t> visited_;      // in place: the cycles' walk, one bit a particle
@@ -446,7 +453,7 @@ class ParticleSet {
   }
   std::vector<ParticleId> id_;
   std::size_t owned_ = 0;
-  double m0_ = 0.0;              // the uniform mass, without a mass column
+  double m0_ = 0.0;               // the uniform mass, without a mass column
   double c2_ = 0.0, rho0_ = 0.0;  // eq. (10), without a pressure column
 };
 

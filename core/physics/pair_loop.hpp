@@ -374,7 +374,9 @@ FieldView<D> field_view(const ParticleSet<D>& ps) {
   }
   f.rho = ps.rho().data();
   f.p = ps.in_use(ParticleSet<D>::kP) ? ps.p().data() : nullptr;
-  f.m = ps.in_use(ParticleSet<D>::kM) ? ps.m().data() : nullptr;
+  const bool masses = ps.in_use(ParticleSet<D>::kM), narrow_masses = masses && ps.narrow(ParticleSet<D>::kM);
+  f.m = masses && !narrow_masses ? ps.m().data() : nullptr;
+  f.m_f = narrow_masses ? ps.fcol(ParticleSet<D>::kM).data() : nullptr;
   f.m0 = ps.uniform_mass();
   f.c2 = ps.eos_c2();
   f.rho0 = ps.eos_rho0();

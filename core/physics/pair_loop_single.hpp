@@ -169,11 +169,14 @@ struct StagedCandidates {
       return _mm_setzero_ps();
     }
   }
-  /// The mass of four particles in float: the column's, or the uniform mass.
+  /// The mass of four particles in float: the column's (a float one as it
+  /// is), or the uniform mass.
   template <unsigned Inputs>
   static __m128 four_masses(const FieldView<D>& f, std::uint32_t i) {
     if constexpr ((Inputs & kInM) != 0)
-      return f.m ? _mm256_cvtpd_ps(_mm256_loadu_pd(f.m + i)) : _mm_set1_ps(static_cast<float>(f.m0));
+      return f.m     ? _mm256_cvtpd_ps(_mm256_loadu_pd(f.m + i))
+             : f.m_f ? _mm_loadu_ps(f.m_f + i)
+                     : _mm_set1_ps(static_cast<float>(f.m0));
     else
       return _mm_setzero_ps();
   }

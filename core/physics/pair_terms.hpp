@@ -58,24 +58,26 @@ struct FieldView {
   const R* x[D];
   const R* v[D];
   const R* rho;
-  const R* p;  // null where the set holds no pressure column: eq. (10) of rho, pressure()
-  const R* m;  // null where every particle weighs the same: m0, mass()
+  const R* p;                   // null where the set holds no pressure column: eq. (10) of rho, pressure()
+  const R* m;                   // null where every particle weighs the same (m0) or the masses are float (m_f): mass()
   const R* grho[D];             // renormalised density gradient (DeltaDiffusion with the Antuono correction)
   const R* L[D * (D + 1) / 2];  // corrected-gradient matrix (PressureCorrected), entries as kSym
   const float* grho_f[D];       // grho in float, grho null, when its columns are (single-precision pairs)
-  R m0;                         // every particle's mass, where m is null
+  const float* m_f;             // the masses in float, m null, when their column is (single-precision pairs)
+  R m0;                         // every particle's mass, where m and m_f are null
   R c2, rho0;                   // eq. (10), p = c2 (rho - rho0), where p is null
 
   /// Particle b's mass and pressure, as the terms read them: the columns'
-  /// values, or the uniform mass and eq. (10) of the density (the values the
-  /// columns would hold, to the bit: equation_of_state() computes p alike).
+  /// values (a float mass widened), or the uniform mass and eq. (10) of the
+  /// density (the values the columns would hold, to the bit:
+  /// equation_of_state() computes p alike).
   /// A float view is a cell's staged candidates, which always carry both
   /// (StagedCandidates fills them), so it reads them without a test.
   REEFSPH_PAIR_TERM R mass(int b) const {
     if constexpr (std::is_same_v<R, float>)
       return m[b];
     else
-      return m ? m[b] : m0;
+      return m ? m[b] : m_f ? static_cast<R>(m_f[b]) : m0;
   }
   REEFSPH_PAIR_TERM R pressure(int b) const {
     if constexpr (std::is_same_v<R, float>)

@@ -138,6 +138,7 @@ class ImageSummer {
                           {L_.zero, L_.zero},
                           {L_.corr[0], L_.corr[1], L_.corr[2]},
                           {nullptr, nullptr},
+                          nullptr,
                           0.0,
                           0.0,
                           0.0};  // the mass and pressure columns are local: no uniform mass, no eq. (10)

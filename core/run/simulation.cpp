@@ -33,14 +33,18 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
   use.narrow_rates = scene_.scheme.pair_precision == PairPrecision::single;
   // The reference loop is double throughout and reads the gradients as such.
   use.narrow_gradients = use.narrow_rates && scene_.run.loop != PairLoopKind::reference;
-  // Masses of rho0 dp^2 are one number, not a column. The pressure is
-  // eq. (10) of the density, worked out where it is read: the
-  // single-precision loop does it as it stages a cell's candidates, at no
-  // cost a pair; the double loops keep the column (a pair would pay a
-  // subtraction and a product for each neighbour's pressure).
+  // Where the single-precision loop stages a cell's candidates (the cell
+  // lists), masses of rho0 dp^2 are one number, not a column, and the
+  // pressure is eq. (10) of the density, worked out as the staging reads
+  // it, at no cost a pair; masses that differ (initial-density) are float,
+  // as the staging reads them (the images and the gauges read the float:
+  // 6e-8 of a mass). The double loops keep both columns in double: reading
+  // a uniform mass or working the pressure out inside their vectorised
+  // pair loops cost 23% of the improved scheme's speed (perf/speed.md).
   const double m0 = scene_.fluid.rho0 * scene_.particles.dp * scene_.particles.dp;
-  use.mass = scene_.particles.mass != ParticleMass::rho0;
+  use.mass = !use.narrow_gradients || scene_.particles.mass != ParticleMass::rho0;
   use.pressure = !use.narrow_gradients;
+  use.narrow_mass = use.narrow_gradients;
   if (restored) {
     state_ = std::move(*restored);
     auto& ps = state_.particles;
@@ -48,10 +52,10 @@ Simulation::Simulation(const Scene& scene, Domain& domain, Threading threading, 
     ps.set_equation_of_state(scene_.fluid.c0 * scene_.fluid.c0, scene_.fluid.rho0);
     if (!use.mass)
       for (std::size_t i = 0; i < ps.size(); ++i)
-        if (ps.m()[i] != m0)
+        if (ps.mass(i) != m0)
           throw std::runtime_error("the checkpoint's particle " + std::to_string(ps.id()[i]) + " weighs " +
-                                   toml_text(Value(ps.m()[i])) + " kg, not the scene's rho0 dp^2 = " +
-                                   toml_text(Value(m0)) + " kg");
+                                   toml_text(Value(ps.mass(i))) +
+                                   " kg, not the scene's rho0 dp^2 = " + toml_text(Value(m0)) + " kg");
   } else {
     state_.particles = fill_water(scene_, walls_, &warnings_, use);
   }
