@@ -117,6 +117,45 @@ TEST(Walls, CellListsFindWhatTheReferenceFinds) {
   EXPECT_GT(touched, 100);  // the sample does reach into the layers
 }
 
+TEST(Walls, NearListsFindWhatOneCellOfEverythingFinds) {
+  // keep_off() and mirrors() read the lists of features within `near` of
+  // each cell (segments, then vertices, in stored order); bound to a grid of
+  // one cell, whose list is every feature, they must give the same bits at
+  // every point (a feature left out of a cell's list, or listed out of
+  // order, changes a shift or a mirror).
+  const double d = 0.005, near = 0.03;
+  const WallLayer layer{d, 1.0, 20.0};
+  const std::vector<Polyline> lines{{"bed",
+                                     {Vec2(0.0, 0.5), Vec2(0.0, 0.0), Vec2(1.0, 0.0), Vec2(1.3, 0.1), Vec2(1.6, 0.1),
+                                      Vec2(1.8, 0.0), Vec2(2.5, 0.0), Vec2(2.5, 0.5)}}};
+  Walls fine(lines, layer), one(lines, layer);
+  CellList<2> cells, single;
+  cells.setup(Grid<2>::cover(Vec2(-0.1, -0.1), Vec2(2.6, 0.6), 0.02), 16);
+  single.setup(Grid<2>::cover(Vec2(-0.1, -0.1), Vec2(2.6, 0.6), 3.0), 16);
+  ASSERT_EQ(single.cells(), 1u);
+  fine.bind(cells, near);
+  one.bind(single, near);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(-0.02, 2.52), uy(-0.02, 0.15), ud(-1e-3, 1e-3);
+  int kept_off = 0, mirrored = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 x(ux(rng), uy(rng)), dr(ud(rng), ud(rng));
+    const Vec2 a = fine.keep_off(x, cells.rank_of_point(x), dr), b = one.keep_off(x, 0, dr);
+    ASSERT_EQ(a.x(), b.x()) << x.transpose();
+    ASSERT_EQ(a.y(), b.y()) << x.transpose();
+    kept_off += a != dr ? 1 : 0;
+    const auto ma = fine.mirrors(x, cells.rank_of_point(x)), mb = one.mirrors(x, 0);
+    ASSERT_EQ(ma.count, mb.count) << x.transpose();
+    for (int k = 0; k < ma.count; ++k) {
+      ASSERT_EQ(ma.m[k].p0, mb.m[k].p0) << x.transpose();
+      ASSERT_EQ(ma.m[k].n, mb.m[k].n) << x.transpose();
+    }
+    mirrored += ma.count > 0 ? 1 : 0;
+  }
+  EXPECT_GT(kept_off, 100);  // the sample does reach the walls, their segments and their vertices
+  EXPECT_GT(mirrored, 100);
+}
+
 TEST(Walls, MovedLineActsWhereItWasMoved) {
   // A paddle moved by an offset pushes exactly like a paddle built there.
   const double d = kLayer.d;

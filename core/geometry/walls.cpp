@@ -106,10 +106,11 @@ Walls::Contact Walls::contact_all(const Vec2& x) const {
 
 Walls::Contact Walls::contact(const Vec2& x, std::size_t cell) const {
   Contact c;
-  if (seg_start_.empty()) return contact_all(x);
+  if (reach_.empty()) return contact_all(x);
   const double d = layer_.d, k = layer_.stiffness();
-  for (auto i = seg_start_[cell]; i < seg_start_[cell + 1]; ++i) segment_contact(segments_[seg_list_[i]], x, d, k, c);
-  for (auto i = vtx_start_[cell]; i < vtx_start_[cell + 1]; ++i) add_vertex(convex_[vtx_list_[i]], x, c);
+  reach_.for_each(
+      cell, [&](std::uint32_t i) { segment_contact(segments_[i], x, d, k, c); },
+      [&](std::uint32_t i) { add_vertex(convex_[i], x, c); });
   if (any_moving_) add_moving(x, c);
   return c;
 }
@@ -124,51 +125,56 @@ void Walls::add_moving(const Vec2& x, Contact& c) const {
   }
 }
 
-namespace {
-/// Per-cell lists as CSR: start[r] .. start[r + 1] index into flat.
-void flatten(const std::vector<std::vector<std::uint32_t>>& lists, std::vector<std::uint32_t>& start,
-             std::vector<std::uint32_t>& flat) {
-  start.assign(lists.size() + 1, 0);
-  flat.clear();
-  for (std::size_t r = 0; r < lists.size(); ++r) {
-    flat.insert(flat.end(), lists[r].begin(), lists[r].end());
-    start[r + 1] = static_cast<std::uint32_t>(flat.size());
-  }
-}
-}  // namespace
-
 void Walls::bind(const CellList<2>& cells, double near) {
   const Grid<2>& grid = cells.grid();
   const std::size_t nc = grid.cells();
-  auto build = [&](double reach, std::vector<std::uint32_t>& seg_start, std::vector<std::uint32_t>& seg_list,
-                   std::vector<std::uint32_t>& vtx_start, std::vector<std::uint32_t>& vtx_list) {
-    std::vector<std::vector<std::uint32_t>> segs(nc), vtxs(nc);
-    auto mark = [&](Vec2 lo, Vec2 hi, std::uint32_t idx, std::vector<std::vector<std::uint32_t>>& out) {
-      lo.array() -= reach;
-      hi.array() += reach;
-      std::array<int, 2> c0{grid.coord(0, lo.x()), grid.coord(1, lo.y())};
-      std::array<int, 2> c1{grid.coord(0, hi.x()), grid.coord(1, hi.y())};
-      for (int iy = c0[1]; iy <= c1[1]; ++iy)
-        for (int ix = c0[0]; ix <= c1[0]; ++ix) out[cells.rank_of({ix, iy})].push_back(idx);
-    };
-    for (const auto& r : ranges_) {
-      if (r.moving) continue;
-      for (auto i = r.seg_begin; i < r.seg_end; ++i) {
-        const auto& s = segments_[i];
-        const Vec2 b = s.a + s.len * s.t;
-        mark(s.a.cwiseMin(b), s.a.cwiseMax(b), static_cast<std::uint32_t>(i), segs);
+  if (segments_.size() >= CellFeatures::kVertex || convex_.size() >= CellFeatures::kVertex)
+    throw std::runtime_error("walls: too many segments to list by cell");
+  auto build = [&](double reach, CellFeatures& out) {
+    // fn(r, entry) for every cell r each static feature can reach: every
+    // segment, then every vertex, in stored order, so that each cell's
+    // entries are its segments, then its vertices, in stored order.
+    auto each = [&](auto&& fn) {
+      auto mark = [&](Vec2 lo, Vec2 hi, std::uint32_t entry) {
+        lo.array() -= reach;
+        hi.array() += reach;
+        std::array<int, 2> c0{grid.coord(0, lo.x()), grid.coord(1, lo.y())};
+        std::array<int, 2> c1{grid.coord(0, hi.x()), grid.coord(1, hi.y())};
+        for (int iy = c0[1]; iy <= c1[1]; ++iy)
+          for (int ix = c0[0]; ix <= c1[0]; ++ix) fn(cells.rank_of({ix, iy}), entry);
+      };
+      for (const auto& r : ranges_) {
+        if (r.moving) continue;
+        for (auto i = r.seg_begin; i < r.seg_end; ++i) {
+          const auto& s = segments_[i];
+          const Vec2 b = s.a + s.len * s.t;
+          mark(s.a.cwiseMin(b), s.a.cwiseMax(b), static_cast<std::uint32_t>(i));
+        }
       }
-      for (auto i = r.vtx_begin; i < r.vtx_end; ++i)
-        mark(convex_[i].p, convex_[i].p, static_cast<std::uint32_t>(i), vtxs);
+      for (const auto& r : ranges_)
+        if (!r.moving)
+          for (auto i = r.vtx_begin; i < r.vtx_end; ++i)
+            mark(convex_[i].p, convex_[i].p, static_cast<std::uint32_t>(i) | CellFeatures::kVertex);
+    };
+    // Counted, then placed: start[r + 1] counts cell r's entries, then
+    // (summed) is where they begin, then (placed) where they end, which is
+    // where cell r + 1's begin, so start shifted by one is the CSR.
+    out.start.assign(nc + 1, 0);
+    each([&](std::size_t r, std::uint32_t) { ++out.start[r + 1]; });
+    std::uint32_t total = 0;
+    for (std::size_t r = 1; r <= nc; ++r) {
+      const std::uint32_t k = out.start[r];
+      out.start[r] = total;
+      total += k;
     }
-    flatten(segs, seg_start, seg_list);
-    flatten(vtxs, vtx_start, vtx_list);
+    out.list.assign(total, 0);
+    each([&](std::size_t r, std::uint32_t entry) { out.list[out.start[r + 1]++] = entry; });
   };
   // A feature can act in a cell if the cell box, grown by 2d (the reach of
   // the force and of the loss check), meets the feature's bounding box.
-  build(2.0 * layer_.d, seg_start_, seg_list_, vtx_start_, vtx_list_);
+  build(2.0 * layer_.d, reach_);
   near_ = near;
-  if (near > 0.0) build(near, near_seg_start_, near_seg_list_, near_vtx_start_, near_vtx_list_);
+  if (near > 0.0) build(near, near_features_);
 }
 
 namespace {
@@ -207,8 +213,9 @@ void Walls::mirror_candidates(const Vec2& x, std::size_t cell, Take&& take) cons
     if (delta < -layer_.d || delta >= near_) return true;
     return take(s, v, delta);
   };
-  for (auto i = near_seg_start_[cell]; i < near_seg_start_[cell + 1]; ++i)
-    if (!consider(segments_[near_seg_list_[i]], Vec2::Zero())) return;
+  const auto& nf = near_features_;
+  for (auto i = nf.start[cell]; i < nf.start[cell + 1] && (nf.list[i] & CellFeatures::kVertex) == 0; ++i)
+    if (!consider(segments_[nf.list[i]], Vec2::Zero())) return;
   if (any_moving_)
     for (const auto& r : ranges_) {
       if (!r.moving || !r.within(x, std::max(near_, layer_.d))) continue;
@@ -260,10 +267,9 @@ Walls::Mirrors Walls::mirrors(const Vec2& x, std::size_t cell) const {
 
 Vec2 Walls::keep_off(const Vec2& x, std::size_t cell, Vec2 dr) const {
   if (near_ <= 0.0) return dr;
-  for (auto i = near_seg_start_[cell]; i < near_seg_start_[cell + 1]; ++i)
-    keep_off_segment(segments_[near_seg_list_[i]], x, near_, dr);
-  for (auto i = near_vtx_start_[cell]; i < near_vtx_start_[cell + 1]; ++i)
-    keep_off_vertex(convex_[near_vtx_list_[i]], x, near_, dr);
+  near_features_.for_each(
+      cell, [&](std::uint32_t i) { keep_off_segment(segments_[i], x, near_, dr); },
+      [&](std::uint32_t i) { keep_off_vertex(convex_[i], x, near_, dr); });
   if (any_moving_)
     for (const auto& r : ranges_) {
       if (!r.moving || !r.within(x, near_)) continue;

@@ -149,11 +149,28 @@ class Walls {
   std::vector<Vertex> convex0_;
   std::vector<LineRange> ranges_;
   bool any_moving_ = false;
-  // Per cell (by Morton rank): features within reach, CSR.
-  std::vector<std::uint32_t> seg_start_, seg_list_, vtx_start_, vtx_list_;
-  // The same within `near` (bind()), for keep_off().
+  /// Per cell (by Morton rank), the features within reach, CSR: the
+  /// entries start[r] .. start[r + 1] of list are cell r's segments (their
+  /// indices), then its vertices (their indices with kVertex set), each in
+  /// stored order. One start array for both kinds: at 4 bytes a cell a
+  /// start array weighs a byte a particle in a flume whose grid covers the air.
+  struct CellFeatures {
+    static constexpr std::uint32_t kVertex = std::uint32_t{1} << 31;
+    std::vector<std::uint32_t> start, list;
+    bool empty() const { return start.empty(); }
+    /// seg(i) for each of cell r's segments, then vtx(i) for each of its vertices.
+    template <class Seg, class Vtx>
+    void for_each(std::size_t r, Seg&& seg, Vtx&& vtx) const {
+      auto i = start[r];
+      const auto e = start[r + 1];
+      for (; i < e && (list[i] & kVertex) == 0; ++i) seg(list[i]);
+      for (; i < e; ++i) vtx(list[i] & ~kVertex);
+    }
+  };
+  CellFeatures reach_;  // within the layer's reach (contact())
+  // The same within `near` (bind()), for keep_off() and the mirrors.
   double near_ = 0.0;
-  std::vector<std::uint32_t> near_seg_start_, near_seg_list_, near_vtx_start_, near_vtx_list_;
+  CellFeatures near_features_;
 };
 
 /// Even-odd point-in-polygon test (polygon given by its vertices).
