@@ -272,18 +272,22 @@ Estimate estimate(Simulation& sim, int threads, const std::optional<nlohmann::js
   // libraries, MPI and HDF5's archive; a run of 925 particles peaks at
   // 13.3), the particles' columns and the cells as one process touches them
   // (Simulation::resident_bytes), the recorded pairs and wall images
-  // (pair_and_image_bytes_per_particle), and 12 bytes per particle of
-  // scratch (the walls' cell lists, buffers; 20 before the images' slots
-  // became bits and the lattice's lists left the set-up's peak). Measured
-  // with /usr/bin/time (perf/speed.md, 2026-12-25), this model in brackets:
-  // delta-plus in single precision at 287,714 particles 62.0 MB (61.9), at
-  // 1,151,621 199.6 (208.4). Before those two changes, with 20 bytes of
+  // (pair_and_image_bytes_per_particle), and 8 bytes per particle of
+  // scratch (the walls' cell lists, buffers). Measured with /usr/bin/time
+  // (perf/speed.md, 2026-12-25), this model in brackets: delta-plus in
+  // single precision at 287,714 particles 58.0 MB (57.3), at 1,151,621
+  // 183.1 (190.0); the model reads the wall images' 25 bytes a particle at
+  // every size, where they scale with the walls' length, not the water's
+  // area. Before the pressure and the masses left their columns and the
+  // walls' lists their second start arrays, with 12 bytes of scratch: 62.0
+  // MB (61.9) and 199.6 (208.4). Before the images' slots became bits and
+  // the lattice's lists left the set-up's peak, with 20 bytes of
   // scratch and the process at 19 MB (pairs in double): at 287,714
   // delta-plus at h = 2 dp 80.5 MB (81.7), at 2.5 dp 82.6 (81.2), improved
   // at 1.5 dp 75.9 (75.5), conventional at 1.5 dp 61.4 (61.7); at 1,151,621
   // delta-plus at 2 dp 268.0 (269.7), improved at 1.5 dp 245.6 (244.8).
   const double bytes =
-      13e6 + static_cast<double>(sim.resident_bytes()) + n * (12.0 + pair_and_image_bytes_per_particle(s));
+      13e6 + static_cast<double>(sim.resident_bytes()) + n * (8.0 + pair_and_image_bytes_per_particle(s));
   add("memory_bytes", static_cast<long>(bytes));
   add("threads", static_cast<long>(threads));
   const std::string scheme = rate_key(s);

@@ -176,15 +176,15 @@ struct Choices<PairPrecision> {
   static constexpr std::array list{
       Choice<PairPrecision>{PairPrecision::double_, "double", "every pair's terms in double precision."},
       Choice<PairPrecision>{PairPrecision::single, "single",
-                            "the pair pass's terms in single precision, eight pairs to a vector where double has "
-                            "four: each cell's neighbours staged in float, positions relative to the cell; the sums, "
-                            "the state, the integration, the wall images and Shepard's filter in double, the step's "
-                            "rates, shift and density gradients stored in float (36 bytes a particle less). A share "
-                            "is rounded to about 1e-6 of itself (1e-5 where it takes a difference of two densities); "
-                            "results stay the same at any ranks and threads but differ from double's in the last "
-                            "digits. The leap-frog's one pass only; 1.5 to 1.6 times double's particle-steps per "
-                            "second on the reef tank at the paper's dp (perf/speed.md); the waves within the scatter "
-                            "of runs that should agree (perf/accuracy/README.md)."}};
+                            "the pair pass's terms in single precision, eight pairs to a vector (double: four): each "
+                            "cell's neighbours staged in float, positions relative to the cell; the sums, the state, "
+                            "the integration, the wall images and Shepard's filter in double, the step's rates, "
+                            "shift, density gradients and masses stored in float, the pressure worked out from the "
+                            "density (48 bytes a particle less). A share is rounded to about 1e-6 of itself (1e-5 "
+                            "where it takes a difference of two densities); results stay the same at any ranks and "
+                            "threads but differ from double's in the last digits. The leap-frog's one pass only; 1.5 "
+                            "to 1.6 times double's particle-steps per second on the reef tank at the paper's dp "
+                            "(perf/speed.md); the waves within the scatter of like runs (perf/accuracy/README.md)."}};
 };
 
 /// [scheme]
