@@ -14,7 +14,6 @@
 #include <ostream>
 #include <sstream>
 #include <string_view>
-#include <vector>
 
 #include "apps/run_driver.hpp"
 #include "apps/scene_report.hpp"
@@ -59,13 +58,10 @@ double cost_at_kernel(std::vector<std::pair<double, double>> pts, double h_over_
 /// Seconds per particle-step of `scheme` at `threads`, the scene's kernel and
 /// `particles`, from the calibration: at each calibrated size, linear in
 /// the pairs per particle between the nearest two kernels (cost_at_kernel);
-/// across sizes, linear in 1 / sqrt(particles) between the nearest two
-/// sizes (the share of particles near the walls and the surface, whose work
-/// is extra, falls so in a tank of fixed shape), beyond the smallest and the
-/// largest along the two nearest, but never under half the largest size's
-/// cost. Below the middle size the smallest carries what each step costs
-/// whatever its particles (the threads' start and join in every pass),
-/// which the two larger sizes hardly show. A calibration of one size
+/// across sizes, linear in 1 / sqrt(particles) through the smallest and the
+/// largest (the share of particles near the walls and the surface, whose
+/// work is extra, falls so in a tank of fixed shape), beyond them too, but
+/// never under half the largest size's cost. A calibration of one size
 /// (written before sizes were recorded) gives its rate at any size. nullopt
 /// when the scheme is missing. `used_threads` says which thread count's
 /// entries were used.
@@ -85,16 +81,13 @@ std::optional<double> cost_per_particle_step(const nlohmann::json& cal, const st
       sizes[e.value("particles", whole)].emplace_back(pairs_per_particle(e.at("h_over_dp").get<double>()),
                                                       1.0 / e.at("particle_steps_per_second").get<double>());
   if (sizes.empty()) return std::nullopt;
-  if (sizes.size() == 1 || sizes.begin()->first <= 0.0) return cost_at_kernel(sizes.begin()->second, h_over_dp);
-  // (1 / sqrt(particles), cost) of each size, the smallest first.
-  std::vector<std::pair<double, double>> at;
-  for (const auto& [n, kernels] : sizes) at.emplace_back(1.0 / std::sqrt(n), cost_at_kernel(kernels, h_over_dp));
-  const double x = 1.0 / std::sqrt(std::max(particles, 1.0));
-  std::size_t k = 0;  // the segment [k, k + 1] that holds x, or the end one nearest it
-  while (k + 2 < at.size() && x < at[k + 1].first) ++k;
-  const auto& [x0, c0] = at[k];
-  const auto& [x1, c1] = at[k + 1];
-  return std::max(c1 + (c0 - c1) * (x - x1) / (x0 - x1), 0.5 * at.back().second);
+  const auto& [n0, small] = *sizes.begin();
+  const auto& [n1, large] = *sizes.rbegin();
+  const double c0 = cost_at_kernel(small, h_over_dp);
+  if (sizes.size() == 1 || n0 <= 0.0) return c0;
+  const double c1 = cost_at_kernel(large, h_over_dp);
+  const double x = 1.0 / std::sqrt(std::max(particles, 1.0)), x0 = 1.0 / std::sqrt(n0), x1 = 1.0 / std::sqrt(n1);
+  return std::max(c1 + (c0 - c1) * (x - x1) / (x0 - x1), 0.5 * c1);
 }
 
 }  // namespace
@@ -121,7 +114,7 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
   cal["code_version"] = code_version();
   cal["date"] = utc_now();
   cal["cpu"] = cpu_name();
-  cal["scene"] = "reef-tank (the built-in scene, dp = 20, 10 and 5 mm)";
+  cal["scene"] = "reef-tank (the built-in scene, dp = 10 mm and 5 mm)";
   cal["steps"] = steps;
   cal["rates"] = nlohmann::json::array();
   std::vector<int> thread_counts{1};
@@ -140,19 +133,17 @@ nlohmann::json calibrate(int threads, int steps, std::ostream& log) {
                                         {"delta-plus", "leap-frog", "double"},
                                         {"conventional", nullptr, "single"},
                                         {"delta-plus", "leap-frog", "single"}}};
-  // Three sizes, so that check can tell a production run's rate from a
+  // Two sizes, so that check can tell a production run's rate from a
   // preview's: the share of particles near the walls and the surface, whose
   // work is extra, halves with dp (one thread, delta-plus in single
   // precision, 2026-12-25: 3.19 M particle-steps/s at dp = 10 mm, 3.83 M at
-  // 5 mm, 3.9-4.0 M at 2.5 mm), and a scene of a few thousand particles
-  // pays what each step costs whatever its particles (dp = 20 mm). Each
-  // size's stretches are the same particle-steps: four times as many steps
-  // at 20 mm, a quarter as many at 5 mm.
+  // 5 mm, 3.9-4.0 M at 2.5 mm). The finer size's stretches are a quarter as
+  // many steps, the same particle-steps.
   struct Size {
     double dp;
     int steps;
   };
-  const std::array<Size, 3> sizes{{{0.02, 4 * steps}, {0.01, steps}, {0.005, std::max(10, steps / 4)}}};
+  const std::array<Size, 2> sizes{{{0.01, steps}, {0.005, std::max(10, steps / 4)}}};
   for (const auto& [dp, size_steps] : sizes)
     for (const auto& [name, integrator, precision] : schemes)
       for (const double h : {1.25, 2.0, 2.5})

@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
   int calibration_steps = 200;
   auto* calibrate_cmd = app.add_subcommand(
       "calibrate",
-      "Measure this machine's particle-steps per second for every scheme (the reef tank at dp = 20, 10 and 5 mm, "
+      "Measure this machine's particle-steps per second for every scheme (the reef tank at dp = 10 and 5 mm, "
       "h = 1.25, 2 and 2.5 dp (the paper's kernel, the wave scenes' and the long flume's), 1 thread and "
       "--threads) and save them for `check`'s wall-time estimate (a few minutes)");
   calibrate_cmd->add_option("--threads", threads, "threads of the multi-threaded measurement (default: as `run`)")
@@ -141,8 +141,7 @@ int main(int argc, char** argv) {
   calibrate_cmd
       ->add_option(
           "--steps", calibration_steps,
-          "steps per timed stretch at dp = 10 mm, three per measurement; four times as many at 20 mm, a quarter as "
-          "many at 5 mm (default 200)")
+          "steps per timed stretch at dp = 10 mm, three per measurement; a quarter as many at 5 mm (default 200)")
       ->check(CLI::PositiveNumber);
   calibrate_cmd->add_option("--out", out,
                             "calibration file (default: $REEFSPH_CALIBRATION, else "

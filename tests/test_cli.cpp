@@ -252,10 +252,9 @@ TEST(Cli, CheckEstimatesTheRunFromTheCalibration) {
 }
 
 TEST(Cli, CalibrateMeasuresEverySchemeAtBothSizes) {
-  // Every scheme that check can be asked about (rate_key's names), at the
-  // three kernels and the three sizes check interpolates between, whose
-  // particle counts are those check derives for the reef tank at dp = 20, 10
-  // and 5 mm;
+  // Every scheme that check can be asked about (rate_key's names), at both
+  // kernels and at the two sizes check interpolates between, whose particle
+  // counts are those check derives for the reef tank at dp = 10 and 5 mm;
   // each rate a finite particle-steps per second. Then check reads them.
   const auto dir = temp_dir("calibrate");
   const auto cal = dir / "calibration.json";
@@ -268,12 +267,12 @@ TEST(Cli, CalibrateMeasuresEverySchemeAtBothSizes) {
     EXPECT_EQ(c.code, 0) << c.output;
     return toml::parse(c.output)["derived"]["particles"].value<long>().value();
   };
-  const long coarsest = particles_at("0.02"), coarse = particles_at("0.01"), fine = particles_at("0.005");
+  const long coarse = particles_at("0.01"), fine = particles_at("0.005");
   int found = 0;
   for (const std::string scheme : {"improved", "conventional", "delta-plus", "delta-plus+leap-frog",
                                    "conventional+single", "delta-plus+leap-frog+single"})
     for (const double h : {1.25, 2.0, 2.5})
-      for (const long n : {coarsest, coarse, fine}) {
+      for (const long n : {coarse, fine}) {
         int hits = 0;
         for (const auto& e : j.at("rates"))
           if (e.at("scheme") == scheme && e.at("h_over_dp") == h && e.at("particles") == n && e.at("threads") == 1) {
@@ -284,7 +283,7 @@ TEST(Cli, CalibrateMeasuresEverySchemeAtBothSizes) {
         EXPECT_EQ(hits, 1) << scheme << ", h = " << h << " dp, " << n << " particles";
         found += hits;
       }
-  EXPECT_EQ(found, 54);
+  EXPECT_EQ(found, 36);
   const Result c = run_env("REEFSPH_CALIBRATION=" + cal.string(), "check reef-tank --threads 1");
   ASSERT_EQ(c.code, 0) << c.output;
   EXPECT_GT(toml::parse(c.output)["estimate"]["wall_seconds"].value<double>().value_or(0.0), 0.0) << c.output;
@@ -351,37 +350,6 @@ TEST(Cli, CheckEstimatesBetweenTheCalibratedSizes) {
     const auto [n, c] = cost("--set particles.dp=0.0025");
     ASSERT_GT(n, 200000.0);
     EXPECT_NEAR(c, 0.125e-6, 1e-15);
-  }
-}
-
-TEST(Cli, CheckEstimatesAlongTheNearestTwoOfThreeSizes) {
-  // With three sizes calibrated, the cost is linear in 1 / sqrt(particles)
-  // between the nearest two, and beyond the ends along the end segments:
-  // made-up rates at 2,500, 10,000 and 40,000 particles (1 / sqrt(N) = 0.02,
-  // 0.01 and 0.005) of 3, 1 and 0.5 us a particle-step, so that the
-  // smallest size carries a fixed cost a step the two larger do not show.
-  // The reef tank at dp = 20 mm (4,211 particles) lies on the first segment,
-  // at 40 mm (fewer than 2,500) beyond it, at 10 mm (17,887) on the second
-  // and at 5 mm (71,842) beyond that; a line through the two larger sizes
-  // alone, as two sizes gave, would read the 20 mm scene at 1.54 us, not
-  // 2.08.
-  const auto cal = calibration_file("calibration-three-sizes", R"({"date": "test", "cpu": "test", "particles": 2500,
-      "rates": [
-      {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 2500,
-       "particle_steps_per_second": 0.333333333333333333e6},
-      {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 10000,
-       "particle_steps_per_second": 1.0e6},
-      {"scheme": "delta-plus+leap-frog+single", "h_over_dp": 2.0, "threads": 1, "particles": 40000,
-       "particle_steps_per_second": 2.0e6}]})");
-  auto first = [](double n) { return 1.0e-6 + 2.0e-6 * (1.0 / std::sqrt(n) - 0.01) / 0.01; };
-  auto second = [](double n) { return 0.5e-6 + 0.5e-6 * (1.0 / std::sqrt(n) - 0.005) / 0.005; };
-  for (const auto& [dp, small] :
-       std::vector<std::pair<std::string, bool>>{{"0.02", true}, {"0.04", true}, {"0.01", false}, {"0.005", false}}) {
-    const toml::table t = check_with(cal, "--set particles.dp=" + dp).first;
-    const double n = static_cast<double>(t["derived"]["particles"].value<long>().value());
-    ASSERT_EQ(n < 10000.0, small) << dp << ": " << n;
-    const double want = small ? first(n) : second(n);
-    EXPECT_NEAR(estimated_cost(t), want, 1e-9 * want) << dp << ": " << n << " particles";
   }
 }
 
