@@ -103,13 +103,18 @@ struct StagedCandidates {
   }
 
  private:
+  /// value() in float where Inputs names In, else zero (value not called).
+  template <unsigned Inputs, unsigned In, class Value>
+  static float staged(Value&& value) {
+    if constexpr ((Inputs & In) != 0)
+      return static_cast<float>(value());
+    else
+      return 0.0f;
+  }
   /// Column c of particle i in float, or zero when Inputs does not name it.
   template <unsigned Inputs, unsigned In>
   static float field(const double* c, std::uint32_t i) {
-    if constexpr ((Inputs & In) != 0)
-      return static_cast<float>(c[i]);
-    else
-      return 0.0f;
+    return staged<Inputs, In>([&] { return c[i]; });
   }
   /// Particle i's density gradient d in float, from whichever column holds it.
   template <unsigned Inputs>
@@ -119,30 +124,16 @@ struct StagedCandidates {
     else
       return 0.0f;
   }
-  /// Particle i's pressure and mass in float (from their columns, or eq.
-  /// (10) of the density and the uniform mass: FieldView::pressure(), mass()).
-  template <unsigned Inputs>
-  static float pressure(const FieldView<D>& f, std::uint32_t i) {
-    if constexpr ((Inputs & kInP) != 0)
-      return static_cast<float>(f.pressure(static_cast<int>(i)));
-    else
-      return 0.0f;
-  }
-  template <unsigned Inputs>
-  static float mass(const FieldView<D>& f, std::uint32_t i) {
-    if constexpr ((Inputs & kInM) != 0)
-      return static_cast<float>(f.mass(static_cast<int>(i)));
-    else
-      return 0.0f;
-  }
   /// Particle i's record, one float at a time (the reference).
   template <unsigned Inputs>
   static void record(const FieldView<D>& f, std::uint32_t i, float* e) {
     e[kSV] = field<Inputs, kInV>(f.v[0], i);
     e[kSV + 1] = field<Inputs, kInV>(f.v[1], i);
     e[kSRho] = field<Inputs, kInRho>(f.rho, i);
-    e[kSP] = pressure<Inputs>(f, i);
-    e[kSM] = mass<Inputs>(f, i);
+    // The pressure and the mass from their columns, or eq. (10) of the
+    // density and the uniform mass (FieldView::pressure(), mass()).
+    e[kSP] = staged<Inputs, kInP>([&] { return f.pressure(static_cast<int>(i)); });
+    e[kSM] = staged<Inputs, kInM>([&] { return f.mass(static_cast<int>(i)); });
     e[kSGrho] = gradient<Inputs>(f, 0, i);
     e[kSGrho + 1] = gradient<Inputs>(f, 1, i);
     e[7] = 0.0f;
