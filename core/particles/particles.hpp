@@ -32,13 +32,13 @@
 /// rate to the shares' 1e-6. The density gradients, this step's and the
 /// step before's, are float too (ColumnUse::narrow_gradients): the
 /// single-precision loop reads them rounded to float, so storing them
-/// rounded changes no result. So is the mass (ColumnUse::narrow_mass, where
-/// masses differ): the staging rounds it to float; the wall images, a
-/// crowded cell's double loop and the gauges read the float, 6e-8 of a
-/// mass from the double it was rounded from. Code that runs in both precisions writes them
-/// through rate(), loops over every particle with_rate_type(), and reads
-/// them with value(); acc(), drho(), shift() and grad_rho() are the double
-/// columns alone.
+/// rounded changes no result. Code that runs in both precisions writes
+/// these columns through rate(), loops over every particle with
+/// with_rate_type(), and reads them with value(); acc(), drho(), shift() and
+/// grad_rho() are the double columns alone. The mass is float too where the
+/// masses differ (ColumnUse::narrow_mass): the staging rounds it to float;
+/// the wall images, a crowded cell's double loop and the gauges read the
+/// float, 6e-8 of a mass from the double it was rounded from.
 ///
 /// Owned and halo particles: indices [0, owned()) are the particles this
 /// process integrates; [owned(), size()) are read-only copies of neighbours'
@@ -122,9 +122,9 @@ class ParticleSet {
   };
 
   /// Keep the optional columns `use` names and free the others (positions,
-  /// velocities, density and the rates are always in use). A column taken into use is
-  /// sized to size(), its new entries zero. Every column is in use until
-  /// this is called.
+  /// velocities, density and the rates are always in use). A column taken
+  /// into use is sized to size(), its new entries zero. Every column is in
+  /// use until this is called.
   void use_columns(const ColumnUse& use) {
     const auto was_in_use = in_use_;
     std::array<bool, kNumColumns> was_narrow{};
