@@ -151,13 +151,11 @@ void CheckpointWriter::write(const SimState& s, const std::string& local_meta, c
           h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_FLOAT, ps.fcol(c).data(), n, 1, rows, transfer_.get());
         else if (ps.in_use(c))
           h5::write_rows(g.get(), kColumns[c], H5T_NATIVE_DOUBLE, ps.data(c), n, 1, rows, transfer_.get());
-        else if (c == PS::kP || c == PS::kM)
-          h5::write_rows_chunked(g.get(), kColumns[c], H5T_NATIVE_DOUBLE, n, 1, rows, transfer_.get(),
-                                 [&](std::size_t from, std::size_t count, void* out) {
-                                   auto* o = static_cast<double*>(out);
-                                   for (std::size_t i = 0; i < count; ++i)
-                                     o[i] = c == PS::kP ? ps.pressure(from + i) : ps.mass(from + i);
-                                 });
+        else if (c == PS::kP)
+          h5::write_values(g.get(), kColumns[c], n, rows, transfer_.get(),
+                           [&](std::size_t i) { return ps.pressure(i); });
+        else if (c == PS::kM)
+          h5::write_values(g.get(), kColumns[c], n, rows, transfer_.get(), [&](std::size_t i) { return ps.mass(i); });
       h5::write_ids(g.get(), ps.id().data(), n, rows, transfer_.get());
     }
     {

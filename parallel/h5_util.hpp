@@ -73,6 +73,18 @@ inline constexpr std::size_t kChunkRows = 8192;
 void write_rows_chunked(hid_t where, const std::string& name, hid_t type, std::size_t n, std::size_t cols,
                         const Rows& rows, hid_t transfer, const RowFiller& fill, std::size_t chunk_rows = kChunkRows);
 
+/// As write_rows_chunked, for a vector of doubles whose row i is value(i)
+/// (values worked out as they are written, not held in a column).
+template <class Value>
+void write_values(hid_t where, const std::string& name, std::size_t n, const Rows& rows, hid_t transfer,
+                  Value&& value) {
+  write_rows_chunked(where, name, H5T_NATIVE_DOUBLE, n, 1, rows, transfer,
+                     [&](std::size_t first, std::size_t count, void* out) {
+                       auto* o = static_cast<double*>(out);
+                       for (std::size_t i = 0; i < count; ++i) o[i] = value(first + i);
+                     });
+}
+
 /// While one lives, HDF5 prints no error stack of its own: for calls whose
 /// failure the caller handles (a fallback, or an exception that says it).
 class QuietErrors {

@@ -191,14 +191,8 @@ void SnapshotWriter::write(const SimState& st) {
                              for (std::size_t i = 0; i < count; ++i) o[i] = rows.offset + from + i;
                            });
   h5::write_rows(g.get(), "density", H5T_NATIVE_DOUBLE, ps.rho().data(), n, 1, rows, xfer);
-  if (ps.in_use(ParticleSet<2>::kP))
-    h5::write_rows(g.get(), "pressure", H5T_NATIVE_DOUBLE, ps.p().data(), n, 1, rows, xfer);
-  else  // eq. (10) of the density, a chunk at a time
-    h5::write_rows_chunked(g.get(), "pressure", H5T_NATIVE_DOUBLE, n, 1, rows, xfer,
-                           [&](std::size_t from, std::size_t count, void* out) {
-                             auto* o = static_cast<double*>(out);
-                             for (std::size_t i = 0; i < count; ++i) o[i] = ps.pressure(from + i);
-                           });
+  // From the pressure column, or eq. (10) of the density where the set holds none.
+  h5::write_values(g.get(), "pressure", n, rows, xfer, [&](std::size_t i) { return ps.pressure(i); });
   check(g.close(), "H5Gclose");
   check(file.close(), "H5Fclose");
   entries_.push_back({group, st.time, static_cast<std::size_t>(rows.total)});

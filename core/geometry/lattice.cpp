@@ -136,7 +136,8 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
   carried.scratch = carried.regularisation = carried.correction = false;
   ps.use_columns(carried);
   ps.set_uniform_mass(fl.rho0 * dp * dp);
-  ps.set_equation_of_state(fl.c0 * fl.c0, fl.rho0);
+  const double c2 = fl.c0 * fl.c0;
+  ps.set_equation_of_state(c2, fl.rho0);
   ps.resize(pos.size());
   ps.set_owned(pos.size());
   for (std::size_t i = 0; i < pos.size(); ++i) {
@@ -146,9 +147,8 @@ ParticleSet<2> fill_water(const Scene& scene, const Walls& walls, std::vector<st
     // the pressure eq. (10) gives of that density, as every step then works
     // it out (equation_of_state): so p is eq. (10) of rho from the first
     // step on, and a set without a pressure column loses nothing.
-    const double c2 = fl.c0 * fl.c0;
     ps.rho()[i] = fl.rho0 + fl.rho0 * fl.g * std::max(0.0, surface[i] - pos[i].y()) / c2;
-    if (ps.in_use(ParticleSet<2>::kP)) ps.p()[i] = c2 * (ps.rho()[i] - fl.rho0);
+    if (ps.in_use(ParticleSet<2>::kP)) ps.p()[i] = eq10_pressure(ps.rho()[i], c2, fl.rho0);
     if (use.half_step) ps.rho_half()[i] = ps.rho()[i];
     if (ps.in_use(ParticleSet<2>::kM))
       ps.set_value(ParticleSet<2>::kM, i,

@@ -62,6 +62,13 @@ namespace reefsph {
 /// the files.
 using ParticleId = std::uint32_t;
 
+/// Eq. (10), the pressure of density rho: c2 (rho - rho0), c2 = c0^2. The
+/// one expression every pressure is worked out by (the lattice, each step's
+/// equation of state, a set without a pressure column, the double pair
+/// loops), so that a pressure worked out where it is read has the bits of
+/// one stored.
+inline double eq10_pressure(double rho, double c2, double rho0) { return c2 * (rho - rho0); }
+
 /// Which of the optional columns a scheme uses (ParticleSet::use_columns).
 struct ColumnUse {
   bool half_step = true;          // the leap-frog's half-step velocity and density (carried)
@@ -323,7 +330,9 @@ class ParticleSet {
   /// equation_of_state() after every change of rho), so either gives the
   /// same bits.
   double mass(std::size_t i) const { return in_use_[kM] ? value(kM, i) : m0_; }
-  double pressure(std::size_t i) const { return in_use_[kP] ? cols_[kP][i] : c2_ * (cols_[kRho][i] - rho0_); }
+  double pressure(std::size_t i) const {
+    return in_use_[kP] ? cols_[kP][i] : eq10_pressure(cols_[kRho][i], c2_, rho0_);
+  }
 
   /// One particle as packed_width() doubles: every carried column in use
   /// (a float one widened, exactly), then the id (exactly).

@@ -149,7 +149,7 @@ struct StagedCandidates {
       return _mm_setzero_ps();
   }
   /// The pressure of four particles in float: the column's, or eq. (10) of
-  /// their densities, four at a time as equation_of_state() computes one.
+  /// their densities, four at a time as eq10_pressure() works out one.
   template <unsigned Inputs>
   static __m128 four_pressures(const FieldView<D>& f, std::uint32_t i) {
     if constexpr ((Inputs & kInP) != 0) {

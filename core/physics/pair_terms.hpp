@@ -39,6 +39,7 @@
 #include <utility>
 
 #include "core/geometry/vec.hpp"
+#include "core/particles/particles.hpp"
 
 /// Pair terms are inlined into the loops' block evaluation whatever the
 /// compiler's size heuristics say: a call per pair stops the loop over a
@@ -69,8 +70,8 @@ struct FieldView {
 
   /// Particle b's mass and pressure, as the terms read them: the columns'
   /// values (a float mass widened), or the uniform mass and eq. (10) of the
-  /// density (the values the columns would hold, to the bit:
-  /// equation_of_state() computes p alike).
+  /// density (the values the columns would hold, to the bit: every pressure
+  /// is eq10_pressure()'s).
   /// A float view is a cell's staged candidates, which always carry both
   /// (StagedCandidates fills them), so it reads them without a test.
   REEFSPH_PAIR_TERM R mass(int b) const {
@@ -83,7 +84,7 @@ struct FieldView {
     if constexpr (std::is_same_v<R, float>)
       return p[b];
     else
-      return p ? p[b] : c2 * (rho[b] - rho0);
+      return p ? p[b] : eq10_pressure(rho[b], c2, rho0);
   }
 };
 

@@ -88,14 +88,14 @@ void for_owned(StepContext& ctx, Fn&& fn) {
 
 /// Eq. (10): p = c0^2 (rho - rho0), for owned particles; nothing to do
 /// where the set holds no pressure column (ParticleSet::pressure() works it
-/// out as it is read, by this expression).
+/// out as it is read, by the same eq10_pressure()).
 inline void equation_of_state(StepContext& ctx) {
   PS& ps = ctx.state.particles;
   if (!ps.in_use(PS::kP)) return;
   const double c2 = ctx.scene.fluid.c0 * ctx.scene.fluid.c0, rho0 = ctx.scene.fluid.rho0;
   auto rho = ps.rho();
   auto p = ps.p();
-  for_owned(ctx, [&](std::size_t i) { p[i] = c2 * (rho[i] - rho0); });
+  for_owned(ctx, [&](std::size_t i) { p[i] = eq10_pressure(rho[i], c2, rho0); });
 }
 
 /// Eq. (12), then eq. (10): rho_a = sum m_b W_ab / sum (m_b/rho_b) W_ab.
